@@ -1,0 +1,69 @@
+"""sphjax: a differentiable weakly-compressible SPH numerical wave tank in JAX."""
+
+__version__ = "0.1.0"
+
+from ._api import run
+from ._config import (
+    Case,
+    CaseError,
+    Gauges,
+    Probes,
+    Run,
+    Solver,
+    Tank,
+    Wavemaker,
+    load_case,
+    parse_set_arguments,
+)
+from ._kernels import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel
+from ._output import configuration, write_netcdf
+from ._simulate import SimulationError
+from ._theory import (
+    biesel_flap,
+    biesel_piston,
+    breaking_checks,
+    group_speed,
+    linear_velocity_amplitudes,
+    mean_wave_energy,
+    phase_speed,
+    piston_height,
+    piston_stroke,
+    wavelength,
+    wavenumber,
+)
+from ._wavemaker import WavemakerParams, paddle_motion
+
+__all__ = [
+    "CUBIC",
+    "KERNELS",
+    "WENDLAND",
+    "Case",
+    "CaseError",
+    "Gauges",
+    "Kernel",
+    "Probes",
+    "Run",
+    "SimulationError",
+    "Solver",
+    "Tank",
+    "Wavemaker",
+    "WavemakerParams",
+    "biesel_flap",
+    "biesel_piston",
+    "breaking_checks",
+    "configuration",
+    "get_kernel",
+    "group_speed",
+    "linear_velocity_amplitudes",
+    "load_case",
+    "mean_wave_energy",
+    "paddle_motion",
+    "parse_set_arguments",
+    "phase_speed",
+    "piston_height",
+    "piston_stroke",
+    "run",
+    "wavelength",
+    "wavenumber",
+    "write_netcdf",
+]

@@ -1,0 +1,93 @@
+"""Observations of a running flume: gauges, probes, energies and the paddle position.
+
+All observables are smooth functions of the particle state, so they can be differentiated:
+
+- free-surface elevation at a gauge x_g: the column integral
+  eta(x_g) = sum_b (m_b / rho_b) w1(x_g - x_b) - (same sum at t = 0), with w1 the 1-D Wendland
+  kernel of half-width ``2 h_gauge`` (physics.md); the initial column is exactly the depth;
+- u, w [m/s] and p [Pa] at a probe: Shepard-normalised SPH interpolation over fluid particles,
+  NaN where the probe is dry (kernel sum below half of its interior value);
+- kinetic energy sum 1/2 m |v|^2 and potential energy sum m g (z - z_0) of the active fluid
+  [J per metre width].
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+import numpy as np
+
+from ._geometry import FLUID, Layout
+from ._kernels import wendland_1d
+from ._physics import SPHConstants, pressure
+from ._wavemaker import paddle_motion
+
+OBSERVATION_NAMES = ("eta", "u", "w", "p", "kinetic_energy", "potential_energy", "paddle_x")
+
+
+def make_observer(
+    layout: Layout,
+    const: SPHConstants,
+    gauge_x,
+    probe_points,
+    dtype=jnp.float32,
+    gauge_h: float | None = None,
+):
+    """Build ``observe(state, params, t) -> dict`` of the quantities in ``OBSERVATION_NAMES``.
+
+    gauge_x: (G,) gauge positions [m]; probe_points: (P, 2) probe (x, z) [m];
+    gauge_h: smoothing length of the gauge's 1-D kernel [m] (default: the SPH h).
+    """
+    n_fluid = layout.n_fluid
+    assert np.all(layout.kind[:n_fluid] == FLUID)
+    mass = jnp.asarray(layout.mass[:n_fluid], dtype)
+    z0 = jnp.asarray(layout.position[:n_fluid, 1], dtype)
+    gx = jnp.asarray(np.asarray(gauge_x, float).reshape(-1), dtype)
+    probes = jnp.asarray(np.asarray(probe_points, float).reshape(-1, 2), dtype)
+    hg = gauge_h or const.h
+    h = const.h
+
+    def column(position, density, active):
+        vol = jnp.where(active, mass / density, 0.0)
+        w1 = wendland_1d(gx[:, None] - position[None, :, 0], hg)
+        return jnp.sum(w1 * vol[None, :], axis=1)
+
+    column0 = column(
+        jnp.asarray(layout.position[:n_fluid], dtype),
+        jnp.asarray(layout.density[:n_fluid], dtype),
+        jnp.ones(n_fluid, bool),
+    )
+
+    def probe_values(position, velocity, density, active):
+        d = probes[:, None, :] - position[None, :, :]
+        r = jnp.sqrt(jnp.sum(d * d, axis=-1) + 1e-30)
+        vol = jnp.where(active, mass / density, 0.0)
+        wgt = const.kernel.w(r, h) * vol[None, :]
+        total = jnp.sum(wgt, axis=1)
+        wet = total > 0.5  # sum_b V_b W_ab is 1 inside the fluid
+        safe = jnp.where(wet, total, 1.0)
+        p = pressure(density, const)
+        interp = [jnp.sum(wgt * q[None, :], axis=1) / safe for q in (*velocity.T, p)]
+        return [jnp.where(wet, v, jnp.nan) for v in interp]
+
+    def observe(state, params, t):
+        pos = state.position[:n_fluid]
+        vel = state.velocity[:n_fluid]
+        rho = state.density[:n_fluid]
+        active = state.active[:n_fluid]
+        eta = column(pos, rho, active) - column0
+        u, w, p = probe_values(pos, vel, rho, active)
+        m = jnp.where(active, mass, 0.0)
+        ke = 0.5 * jnp.sum(m * jnp.sum(vel * vel, axis=1))
+        pe = const.gravity * jnp.sum(m * (pos[:, 1] - z0))
+        paddle_x, _ = paddle_motion(params, t)
+        return {
+            "eta": eta,
+            "u": u,
+            "w": w,
+            "p": p,
+            "kinetic_energy": ke,
+            "potential_energy": pe,
+            "paddle_x": paddle_x,
+        }
+
+    return observe

@@ -1,0 +1,271 @@
+"""Forward runs: a jitted ``lax.scan`` over chunks of steps, checked on the host after each chunk.
+
+After every chunk the host checks (1) neighbour-list overflow: the list is re-allocated with
+more room and the chunk is redone from its start, so a run never continues on a wrong list;
+(2) the run's health (NaN, runaway density): the run stops, keeping every record before the
+failure, with the simulated time and the reason. Ctrl-C keeps the records computed so far.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+import time
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ._geometry import Layout, build_layout
+from ._integrator import OK, STATUS_MESSAGES, SPHState, symplectic
+from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
+from ._observe import make_observer
+from ._physics import SPHConstants, constants_from_case, stable_time_step
+from ._wavemaker import WavemakerParams
+
+
+class SimulationError(RuntimeError):
+    """A run that could not go on (blow-up); ``records`` holds what was computed before it."""
+
+    def __init__(self, message: str, result=None):
+        super().__init__(message)
+        self.result = result
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Setup:
+    """Everything static about a run: layout, constants, time step, jitted pieces."""
+
+    case: Any
+    layout: Layout
+    const: SPHConstants
+    dt: float  # [s]
+    steps_per_output: int
+    n_outputs: int  # records after t = 0
+    search: NeighborSearch
+    init_fn: Any
+    step_fn: Any
+    refresh_fn: Any
+    observe: Any
+    params: WavemakerParams
+    dtype: Any
+
+
+def resolve_dtype(name: str):
+    """JAX dtype for solver.dtype; float64 switches on JAX's x64 mode."""
+    if name == "float64":
+        jax.config.update("jax_enable_x64", True)
+        return jnp.float64
+    return jnp.float32
+
+
+def default_params(case, dtype=None) -> WavemakerParams:
+    """Wavemaker parameters of ``case`` (stroke resolved from the target height via Biesel)."""
+    wm = case.wavemaker
+    stroke = wm.resolved_stroke(case.tank.depth)
+    period = wm.period if wm.period is not None else 1.0
+    return WavemakerParams.create(stroke, period, wm.phase, wm.ramp_periods, dtype)
+
+
+def prepare(case, max_stroke: float | None = None) -> Setup:
+    """Resolve ``case`` into a ``Setup``; ``max_stroke`` [m] sizes the paddle's room to move."""
+    dtype = resolve_dtype(case.solver.dtype)
+    const = constants_from_case(case)
+    params = default_params(case, dtype)
+    stroke = float(params.stroke) if max_stroke is None else max_stroke
+    period = float(params.period)
+    paddle_speed = 0.5 * stroke * 2 * math.pi / period
+    dt_bound = stable_time_step(const, case.solver.cfl, max_speed=paddle_speed)
+    steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))
+    dt = case.run.output_dt / steps_per_output
+    n_outputs = round(case.run.t_end / case.run.output_dt)
+    skin = case.solver.neighbor_skin * const.h
+    layout = build_layout(
+        case,
+        max_excursion=0.5 * stroke,
+        rho0=const.rho0,
+        gravity=const.gravity,
+        b=const.b,
+        gamma=const.gamma,
+        cutoff=const.support + skin,
+    )
+    search = make_neighbor_search(
+        layout.box_lo, layout.box_size, const.support, skin, case.solver.neighbor_capacity
+    )
+    init_fn, step_fn, refresh_fn = symplectic(
+        layout, const, dt, search, case.solver.max_density_deviation, dtype
+    )
+    observe = make_observer(
+        layout, const, case.gauges.x, case.probes.points or np.zeros((0, 2)), dtype
+    )
+    return Setup(
+        case, layout, const, dt, steps_per_output, n_outputs, search, init_fn, step_fn,
+        refresh_fn, observe, params, dtype,
+    )
+
+
+def make_chunk(setup: Setup, outputs_per_chunk: int):
+    """Jitted ``chunk(state, nbrs, params) -> (state, nbrs, observations)``.
+
+    A scan over ``outputs_per_chunk`` records, each a scan over ``steps_per_output`` steps.
+    Only ``params`` and the state are traced, so new parameters do not recompile.
+    """
+    step_fn, observe, dt = setup.step_fn, setup.observe, setup.dt
+
+    def chunk(state: SPHState, nbrs, params: WavemakerParams):
+        def one_step(carry, _):
+            s, n = carry
+            return step_fn(s, n, params), None
+
+        def one_output(carry, _):
+            carry, _ = jax.lax.scan(one_step, carry, None, length=setup.steps_per_output)
+            s = carry[0]
+            return carry, observe(s, params, s.step.astype(setup.dtype) * dt)
+
+        (state, nbrs), obs = jax.lax.scan(one_output, (state, nbrs), None, length=outputs_per_chunk)
+        return state, nbrs, obs
+
+    return jax.jit(chunk)
+
+
+@dataclasses.dataclass
+class RunResult:
+    """Raw result of a forward run: observation records and run facts."""
+
+    setup: Setup
+    times: np.ndarray
+    records: dict
+    facts: dict
+    snapshots: list = dataclasses.field(default_factory=list)
+    state: Any = None
+
+
+def _chunk_size(setup: Setup, snapshot_every: int | None) -> int:
+    target = max(1, setup.case.run.chunk_steps // setup.steps_per_output)
+    n_chunks = max(1, math.ceil(setup.n_outputs / target))
+    size = max(1, math.ceil(setup.n_outputs / n_chunks))
+    if snapshot_every:  # chunks must end on snapshot times: the largest divisor that fits
+        size = max(d for d in range(1, snapshot_every + 1) if snapshot_every % d == 0 and d <= size)
+    return size
+
+
+def _snapshot(setup: Setup, state: SPHState) -> dict:
+    n = setup.layout.n_fluid
+    from ._physics import pressure
+
+    rho = np.asarray(state.density[:n])
+    return {
+        "time": float(state.step) * setup.dt,
+        "x": np.asarray(state.position[:n, 0]),
+        "z": np.asarray(state.position[:n, 1]),
+        "u": np.asarray(state.velocity[:n, 0]),
+        "w": np.asarray(state.velocity[:n, 1]),
+        "rho": rho,
+        "p": np.asarray(pressure(rho, setup.const)),
+        "active": np.asarray(state.active[:n]),
+    }
+
+
+def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool | None = None):
+    """Run ``setup`` forward; returns a ``RunResult`` (``facts['complete']`` tells if it ended)."""
+    case = setup.case
+    params = setup.params if params is None else params
+    progress = case.run.progress if progress is None else progress
+    snap_dt = case.run.snapshot_dt
+    snapshot_every = round(snap_dt / case.run.output_dt) if snap_dt else None
+    size = _chunk_size(setup, snapshot_every)
+    chunk = make_chunk(setup, size)
+    wall0 = time.perf_counter()
+
+    nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
+    state = jax.jit(setup.init_fn)(nbrs, params)
+    records = [jax.tree.map(lambda a: np.asarray(a)[None], setup.observe(state, params, 0.0))]
+    snapshots = [_snapshot(setup, state)] if snapshot_every else []
+    done, n_realloc, compile_s = 0, 0, None
+    status, reason = "complete", ""
+    bar = _progress_bar(case.run.t_end, progress)
+    n = setup.layout.n_particles
+    try:
+        while done < setup.n_outputs:
+            t_chunk = time.perf_counter()
+            new_state, new_nbrs, obs = chunk(state, nbrs, params)
+            overflow = bool(did_overflow(new_nbrs))
+            if compile_s is None:
+                compile_s = time.perf_counter() - t_chunk
+            if overflow:  # redo the chunk on a bigger list
+                old = capacity(nbrs)
+                base = capacity(setup.search.allocate(state.position))
+                extra = max(0, math.ceil(1.5 * old) - base)
+                nbrs = setup.search.allocate(state.position, extra_capacity=extra)
+                state = jax.jit(setup.refresh_fn)(state, nbrs)
+                n_realloc += 1
+                continue
+            obs = jax.tree.map(np.asarray, obs)
+            keep = min(size, setup.n_outputs - done)
+            code = int(new_state.status)
+            if code != OK:
+                fail_step = int(new_state.fail_step)
+                keep = min(keep, max(0, fail_step // setup.steps_per_output - done))
+                status = "failed"
+                reason = (
+                    f"blow-up at t = {fail_step * setup.dt:.4f} s (step {fail_step}): "
+                    f"{STATUS_MESSAGES[code]}"
+                )
+            records.append(jax.tree.map(lambda a, k=keep: a[:k], obs))
+            if code != OK:
+                break
+            state, nbrs = new_state, new_nbrs
+            done += keep
+            if snapshot_every and done % snapshot_every == 0:
+                snapshots.append(_snapshot(setup, state))
+            elapsed = time.perf_counter() - t_chunk
+            if bar is not None:
+                bar.update(keep * case.run.output_dt)
+                bar.set_postfix_str(
+                    f"{n * keep * setup.steps_per_output / elapsed:.3g} particle-steps/s"
+                )
+    except KeyboardInterrupt:
+        status, reason = "interrupted", "interrupted by the user (KeyboardInterrupt)"
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - wall0
+    recs = {k: np.concatenate([r[k] for r in records]) for k in records[0]}
+    n_records = len(recs["paddle_x"])
+    n_steps = (n_records - 1) * setup.steps_per_output
+    escaped = int(np.sum(~np.asarray(state.active)))
+    facts = {
+        "complete": status == "complete",
+        "status": status,
+        "status_reason": reason,
+        "n_particles": n,
+        "n_fluid": setup.layout.n_fluid,
+        "n_boundary": setup.layout.n_boundary,
+        "n_steps": n_steps,
+        "dt": setup.dt,
+        "wall_time_s": wall,
+        "compile_time_s": compile_s or 0.0,
+        "particle_steps_per_s": n * n_steps / max(wall - (compile_s or 0.0), 1e-9),
+        "neighbor_capacity": capacity(nbrs),
+        "neighbor_reallocations": n_realloc,
+        "n_escaped": escaped,
+    }
+    times = np.arange(n_records) * setup.steps_per_output * setup.dt
+    return RunResult(setup, times, recs, facts, snapshots, state)
+
+
+def _progress_bar(total: float, enabled: bool):
+    if not enabled:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(
+        total=total,
+        unit="s",
+        unit_scale=False,
+        desc="simulated time",
+        file=sys.stderr,
+        bar_format="{desc}: {n:.2f}/{total:.2f} s |{bar}| {elapsed}<{remaining} {postfix}",
+    )

@@ -1,0 +1,151 @@
+"""Linear wave theory and wavemaker transfer functions (planning and validation).
+
+All functions accept NumPy or JAX scalars/arrays and are differentiable with JAX.
+Conventions (see ``physics.md``): z is up from the still-water level, the bed is at
+z = -depth, sigma = 2 pi / T, the phase is theta = k x - sigma t.
+"""
+
+from __future__ import annotations
+
+import math
+
+import jax.numpy as jnp
+import numpy as np
+
+GRAVITY = 9.81  # [m/s^2]
+
+
+def _xp(*args):
+    return np if all(isinstance(a, int | float | np.ndarray | np.generic) for a in args) else jnp
+
+
+def wavenumber(period, depth, g: float = GRAVITY, iterations: int = 40):
+    """Wavenumber k [rad/m] from the linear dispersion relation sigma^2 = g k tanh(k d).
+
+    period: wave period T [s]; depth: still-water depth d [m].
+    Solved by Newton iterations from Fenton's explicit approximation (converged to round-off
+    well before ``iterations``); differentiable in both arguments.
+    """
+    xp = _xp(period, depth)
+    sigma = 2.0 * math.pi / xp.asarray(period)
+    depth = xp.asarray(depth)
+    k0 = sigma**2 / g  # deep-water wavenumber
+    k0d = k0 * depth
+    # Fenton & McKee (1990) explicit approximation, accurate to ~1.5 %.
+    k = k0 / xp.tanh(k0d**0.75) ** (2.0 / 3.0)
+    for _ in range(iterations):
+        t = xp.tanh(k * depth)
+        f = g * k * t - sigma**2
+        df = g * t + g * k * depth * (1.0 - t**2)
+        k = k - f / df
+    return k
+
+
+def wavelength(period, depth, g: float = GRAVITY):
+    """Linear-theory wavelength L = 2 pi / k [m] for period T [s] and depth d [m]."""
+    return 2.0 * math.pi / wavenumber(period, depth, g)
+
+
+def phase_speed(period, depth, g: float = GRAVITY):
+    """Phase speed C = L / T [m/s]."""
+    return wavelength(period, depth, g) / period
+
+
+def group_speed(period, depth, g: float = GRAVITY):
+    """Group speed Cg = C/2 (1 + 2kd / sinh(2kd)) [m/s]."""
+    xp = _xp(period, depth)
+    kd = wavenumber(period, depth, g) * depth
+    return 0.5 * phase_speed(period, depth, g) * (1.0 + 2.0 * kd / xp.sinh(2.0 * kd))
+
+
+def biesel_piston(kd):
+    """Piston wavemaker far-field transfer function H / S0 (Biesel 1951, thesis eq. 4-6).
+
+    kd: relative depth k d [-]. S0 is the full stroke. Tends to kd for shallow water and 2 for
+    deep water.
+    """
+    xp = _xp(kd)
+    s, c = xp.sinh(kd), xp.cosh(kd)
+    return 2.0 * s**2 / (s * c + kd)
+
+
+def biesel_flap(kd):
+    """Flap (bed-hinged) wavemaker transfer function H / S0 [-], S0 the stroke at the surface."""
+    xp = _xp(kd)
+    s, c = xp.sinh(kd), xp.cosh(kd)
+    return 4.0 * (s / kd) * (kd * s - c + 1.0) / (xp.sinh(2.0 * kd) + 2.0 * kd)
+
+
+def piston_height(stroke, period, depth, g: float = GRAVITY):
+    """Wave height H [m] a piston of full stroke S0 [m] generates (linear theory)."""
+    return stroke * biesel_piston(wavenumber(period, depth, g) * depth)
+
+
+def piston_stroke(height, period, depth, g: float = GRAVITY):
+    """Full piston stroke S0 [m] that generates wave height H [m] (inverse Biesel)."""
+    return height / biesel_piston(wavenumber(period, depth, g) * depth)
+
+
+def linear_velocity_amplitudes(height, period, depth, z, g: float = GRAVITY):
+    """Amplitudes (u_amp, w_amp) [m/s] of the linear orbital velocities at elevation z [m].
+
+    u = (H/2) sigma cosh(k(z+d)) / sinh(kd) cos(theta),
+    w = (H/2) sigma sinh(k(z+d)) / sinh(kd) sin(theta).
+    """
+    xp = _xp(height, period, depth, z)
+    k = wavenumber(period, depth, g)
+    sigma = 2.0 * math.pi / period
+    a = 0.5 * height * sigma / xp.sinh(k * depth)
+    return a * xp.cosh(k * (z + depth)), a * xp.sinh(k * (z + depth))
+
+
+def mean_wave_energy(height, rho: float = 1000.0, g: float = GRAVITY):
+    """Mean wave energy per unit surface area E = rho g H^2 / 8 [J/m^2]."""
+    return rho * g * height**2 / 8.0
+
+
+def breaking_checks(height, period, depth, g: float = GRAVITY) -> dict:
+    """Validity checks of a regular-wave target (DualSPHysics' generator warnings).
+
+    Returns a dict with the steepness H/L, the Miche limit 0.142 tanh(kd), the relative height
+    H/d (limit 0.78), the Ursell number H L^2 / d^3 (second order above 8 pi^2 / 3) and booleans
+    ``breaks_steepness``, ``breaks_depth`` and ``needs_second_order``.
+    """
+    k = float(wavenumber(float(period), float(depth), g))
+    length = 2.0 * math.pi / k
+    miche = 0.142 * math.tanh(k * depth)
+    ursell = height * length**2 / depth**3
+    return {
+        "steepness": height / length,
+        "miche_limit": miche,
+        "relative_height": height / depth,
+        "ursell": ursell,
+        "breaks_steepness": height / length > miche,
+        "breaks_depth": height / depth > 0.78,
+        "needs_second_order": ursell > 8.0 * math.pi**2 / 3.0,
+    }
+
+
+def iribarren(slope, height, period, g: float = GRAVITY):
+    """Surf-similarity parameter xi0 = tan(beta) / sqrt(H0 / L0) [-], L0 = g T^2 / (2 pi)."""
+    l0 = g * period**2 / (2.0 * math.pi)
+    return slope / math.sqrt(height / l0)
+
+
+def breaker_type_iribarren(xi0: float) -> str:
+    """Breaker type from the surf similarity: spilling < 0.5 <= plunging <= 3.3 < surging."""
+    if xi0 < 0.5:
+        return "spilling"
+    return "plunging" if xi0 <= 3.3 else "surging"
+
+
+def grilli_slope_parameter(slope, height, depth):
+    """Grilli et al. (1997) slope parameter S0 = 1.521 s / sqrt(H0'), H0' = H / d [-]."""
+    return 1.521 * slope / math.sqrt(height / depth)
+
+
+def breaker_type_grilli(s0: float) -> str:
+    """Breaker type from Grilli's S0: spilling < 0.025 <= plunging < 0.30 <= surging (<= 0.37)."""
+    if s0 < 0.025:
+        return "spilling"
+    return "plunging" if s0 < 0.30 else "surging"
