@@ -2,6 +2,7 @@
 
 __version__ = "0.1.0"
 
+from ._analysis import first_harmonic, steady_window, wave_height, zero_crossing_height
 from ._api import run
 from ._config import (
     Case,
@@ -52,6 +53,7 @@ __all__ = [
     "biesel_piston",
     "breaking_checks",
     "configuration",
+    "first_harmonic",
     "get_kernel",
     "group_speed",
     "linear_velocity_amplitudes",
@@ -63,7 +65,10 @@ __all__ = [
     "piston_height",
     "piston_stroke",
     "run",
+    "steady_window",
+    "wave_height",
     "wavelength",
     "wavenumber",
     "write_netcdf",
+    "zero_crossing_height",
 ]

@@ -135,9 +135,7 @@ def build_layout(
         if x_top < length:  # beach reaches the wall top before the end wall: flat crest
             walls.append(_layers_along((x_top, z_end), (x_right, z_end), dp, layers, (0, 1)))
     if z_end < wall_top:  # end wall, from the bed at x = length up to its top
-        walls.append(
-            _layers_along((length, wall_top), (length, z_end), dp, layers, (-1.0, 0.0))
-        )
+        walls.append(_layers_along((length, wall_top), (length, z_end), dp, layers, (-1.0, 0.0)))
     wall = np.concatenate(walls)
     # Paddle: faces +x at x = 0, from the bed to its top.
     paddle = _layers_along(

@@ -173,8 +173,8 @@ def symplectic(
             )
         acc, drho, drift = rates(pos, vel, rho, nbrs, active)
         # Health: the first failure is kept with its step.
-        finite = jnp.all(jnp.isfinite(pos)) & jnp.all(jnp.isfinite(vel)) & jnp.all(
-            jnp.isfinite(rho)
+        finite = (
+            jnp.all(jnp.isfinite(pos)) & jnp.all(jnp.isfinite(vel)) & jnp.all(jnp.isfinite(rho))
         )
         dev = jnp.max(jnp.where(active & is_fluid_j, jnp.abs(rho / const.rho0 - 1.0), 0.0))
         code = jnp.where(~finite, NAN, jnp.where(dev > max_density_deviation, DENSITY, OK))

@@ -74,4 +74,4 @@ def wendland_1d(x, h):
     """1-D Wendland C2 kernel [1/m], support 2h, integral 1: used by free-surface gauges."""
     q = jnp.abs(x) / h
     t = jnp.clip(1.0 - 0.5 * q, 0.0, None)
-    return 0.75 / h * t**3 * (1.5 * q + 1.0)
+    return 0.625 / h * t**3 * (1.5 * q + 1.0)

@@ -44,7 +44,8 @@ def make_neighbor_search(
     )
 
     def allocate(position, extra_capacity: int = 0):
-        return fns.allocate(position - origin, extra_capacity=extra_capacity)
+        shifted = position - jnp.asarray(origin, position.dtype)
+        return fns.allocate(shifted, extra_capacity=extra_capacity)
 
     def update(position, nbrs):
         return fns.update(position - jnp.asarray(origin, position.dtype), nbrs)

@@ -57,9 +57,21 @@ def to_dataset(result) -> xr.Dataset:
         )
     coords = {
         "time": ("time", result.times, {"units": "s", "long_name": "simulated time"}),
-        "gauge_x": ("gauge", np.asarray(case.gauges.x, float), {"units": "m", "long_name": "gauge position from the paddle's rest position"}),
-        "probe_x": ("probe", probes[:, 0], {"units": "m", "long_name": "probe x from the paddle's rest position"}),
-        "probe_z": ("probe", probes[:, 1], {"units": "m", "long_name": "probe z above still-water level"}),
+        "gauge_x": (
+            "gauge",
+            np.asarray(case.gauges.x, float),
+            {"units": "m", "long_name": "gauge position from the paddle's rest position"},
+        ),
+        "probe_x": (
+            "probe",
+            probes[:, 0],
+            {"units": "m", "long_name": "probe x from the paddle's rest position"},
+        ),
+        "probe_z": (
+            "probe",
+            probes[:, 1],
+            {"units": "m", "long_name": "probe z above still-water level"},
+        ),
     }
     attrs = {
         "title": f"sphjax wave-flume run: {case.name}",
@@ -81,7 +93,11 @@ def snapshots_to_dataset(result) -> xr.Dataset | None:
         return None
     units = {"x": "m", "z": "m", "u": "m s-1", "w": "m s-1", "rho": "kg m-3", "p": "Pa"}
     data = {
-        k: (("snapshot_time", "particle"), np.stack([s[k] for s in snaps]).astype(np.float32), {"units": u})
+        k: (
+            ("snapshot_time", "particle"),
+            np.stack([s[k] for s in snaps]).astype(np.float32),
+            {"units": u},
+        )
         for k, u in units.items()
     }
     data["active"] = (

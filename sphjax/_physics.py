@@ -104,7 +104,8 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
         if hydro_z is not None:
             rho_h = hydro_z(position[:, 1])
             drho = drho - (rho_h[j] - rho_h[:, None])
-        # Laplacian form: 2 (rho_b - rho_a) (r_ba . grad_a W) / (r^2 + eta^2) >= 0 for rho_b > rho_a.
+        # Laplacian form: 2 (rho_b - rho_a) (r_ba . grad_a W) / (r^2 + eta^2), positive when
+        # rho_b > rho_a (physics.md writes r_ab with the opposite sign convention).
         psi = jnp.where(fluid_pair, 2.0 * drho * (-rdotgrad) / (r2 + const.eta2), 0.0)
         density_rate = density_rate + const.delta * const.h * const.c0 * jnp.sum(
             psi * m_b / rho_b, axis=1

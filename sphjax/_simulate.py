@@ -101,8 +101,19 @@ def prepare(case, max_stroke: float | None = None) -> Setup:
         layout, const, case.gauges.x, case.probes.points or np.zeros((0, 2)), dtype
     )
     return Setup(
-        case, layout, const, dt, steps_per_output, n_outputs, search, init_fn, step_fn,
-        refresh_fn, observe, params, dtype,
+        case,
+        layout,
+        const,
+        dt,
+        steps_per_output,
+        n_outputs,
+        search,
+        init_fn,
+        step_fn,
+        refresh_fn,
+        observe,
+        params,
+        dtype,
     )
 
 

@@ -1,0 +1,95 @@
+"""Wave analysis of gauge records: first-harmonic and zero-crossing wave heights.
+
+The measurement window (``steady_window``) starts once the wave train has reached the gauge and
+is steady: after the start-up ramp, the travel time of the front at the group speed, and one more
+period; it ends before the wave reflected by the end wall comes back to the gauge
+(2 L_tank - x) / Cg, or at the end of the run. Within it the first-harmonic height
+H1 = 2 |a1| is the least-squares amplitude of the component at the paddle frequency: it is
+smooth in the record (so it can be differentiated) and insensitive to noise and harmonics.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import jax.numpy as jnp
+import numpy as np
+
+from ._theory import group_speed
+
+
+def first_harmonic(t, y, period):
+    """Least-squares fit y ~ a cos(sigma t) + b sin(sigma t) + c: returns (amplitude, phase, c).
+
+    t: times [s]; y: record (same length); period [s]. amplitude = sqrt(a^2 + b^2) and
+    phase = atan2(-b, a) so that y ~ amplitude cos(sigma t + phase) + c. Works with NumPy or JAX.
+    """
+    xp = jnp if any(isinstance(v, jnp.ndarray) for v in (t, y, period)) else np
+    sigma = 2.0 * math.pi / period
+    basis = xp.stack([xp.cos(sigma * t), xp.sin(sigma * t), xp.ones_like(t)], axis=1)
+    gram = basis.T @ basis
+    coef = xp.linalg.solve(gram, basis.T @ y)
+    return xp.hypot(coef[0], coef[1]), xp.arctan2(-coef[1], coef[0]), coef[2]
+
+
+def zero_crossing_height(t, y) -> float:
+    """Mean height [m] of the zero-up-crossing waves of ``y`` (about its mean), NaN if none."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    y = y - y.mean()
+    up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    heights = [
+        y[a : b + 1].max() - y[a : b + 1].min() for a, b in zip(up[:-1], up[1:], strict=True)
+    ]
+    return float(np.mean(heights)) if heights else float("nan")
+
+
+def steady_window(config: dict, gauge_x: float, t_end: float | None = None) -> tuple[float, float]:
+    """Window (t0, t1) [s] of steady, unreflected waves at ``gauge_x`` [m] for a resolved case.
+
+    config: a run's configuration (``sphjax.configuration(ds)`` or ``case.to_dict()``).
+    """
+    wm, tank = config["wavemaker"], config["tank"]
+    period, depth = wm["period"], tank["depth"]
+    cg = float(group_speed(period, depth))
+    t0 = wm["ramp_periods"] * period + gauge_x / cg + period
+    t_end = config["run"]["t_end"] if t_end is None else t_end
+    t1 = min(t_end, (2.0 * tank["length"] - gauge_x) / cg)
+    return t0, t1
+
+
+def wave_height(
+    ds,
+    gauge_x: float,
+    *,
+    period: float | None = None,
+    window: tuple[float, float] | None = None,
+    method: str = "harmonic",
+    min_periods: float = 2.0,
+) -> float:
+    """Wave height [m] at the gauge nearest ``gauge_x`` in a run's Dataset.
+
+    method: "harmonic" (first-harmonic height 2 a1, the calibration measure) or
+    "zero_crossing" (mean zero-up-crossing height, for reporting). period [s] defaults to the
+    case's wavemaker period; window (t0, t1) [s] to ``steady_window``. Raises ValueError if the
+    window holds fewer than ``min_periods`` periods.
+    """
+    config = json.loads(ds.attrs["configuration"])
+    period = config["wavemaker"]["period"] if period is None else period
+    if period is None:
+        raise ValueError("period = None: this case has no wavemaker period; pass period=...")
+    gauge = int(np.argmin(np.abs(ds["gauge_x"].values - gauge_x)))
+    t0, t1 = window or steady_window(config, float(ds["gauge_x"].values[gauge]), float(ds.time[-1]))
+    if t1 - t0 < min_periods * period:
+        raise ValueError(
+            f"window = ({t0:.3g}, {t1:.3g}) s at gauge_x = {gauge_x} m holds "
+            f"{(t1 - t0) / period:.2f} periods; at least {min_periods} are needed "
+            "(run longer, or move the gauge / lengthen the tank to delay the reflection)"
+        )
+    sel = (ds.time.values >= t0) & (ds.time.values <= t1)
+    t, y = ds.time.values[sel], ds["eta"].values[sel, gauge]
+    if method == "harmonic":
+        return float(2.0 * first_harmonic(t, y, period)[0])
+    if method == "zero_crossing":
+        return zero_crossing_height(t, y)
+    raise ValueError(f"method = {method!r}: must be one of 'harmonic', 'zero_crossing'")

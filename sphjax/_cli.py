@@ -1,0 +1,199 @@
+"""The ``sphjax`` command line: ``sphjax run CASE.toml --out OUT.nc [--set section.key=value]``.
+
+Subcommands are small functions registered in :data:`COMMANDS` with :func:`command`; each gets
+its argparse sub-parser through ``configure`` and returns an exit code. Exit codes: 0 success,
+1 a failed (blown-up) run, 2 a usage or case error, 130 interrupted (Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import warnings
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from . import __version__
+from ._config import CaseError, load_case, parse_set_arguments
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+
+PROG = "sphjax"
+
+
+class UsageError(Exception):
+    """A problem with the command line or its files: printed as ``sphjax: error: ...``, exit 2."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Command:
+    """A subcommand: ``configure(parser)`` adds its arguments, ``handler(args)`` runs it."""
+
+    name: str
+    help: str
+    configure: Callable[[argparse.ArgumentParser], None]
+    handler: Callable[[argparse.Namespace], int]
+
+
+COMMANDS: dict[str, Command] = {}
+
+
+def command(name: str, help: str, configure: Callable[[argparse.ArgumentParser], None]):
+    """Register the decorated ``handler(args) -> int`` as subcommand ``name``."""
+
+    def register(handler: Callable[[argparse.Namespace], int]):
+        if name in COMMANDS:
+            raise ValueError(f"subcommand {name!r} registered twice")
+        COMMANDS[name] = Command(name, help, configure, handler)
+        return handler
+
+    return register
+
+
+def _error(message: str) -> None:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+
+
+def _note(message: str) -> None:
+    print(f"{PROG}: {message}", file=sys.stderr)
+
+
+# --------------------------------------------------------------------------- shared arguments
+
+
+def _add_case_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("case", metavar="CASE.toml", help="TOML case file")
+    parser.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="SECTION.KEY=VALUE",
+        help="override a case-file value, e.g. --set tank.dp=0.01 (repeatable; values are TOML)",
+    )
+
+
+def _load(args: argparse.Namespace):
+    """The case of ``args.case`` with the ``--set`` overrides applied (raises CaseError)."""
+    return load_case(args.case, overrides=parse_set_arguments(args.sets))
+
+
+def _check_output_path(path: Path, option: str) -> None:
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"{option} {path}: the directory {parent} does not exist")
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a directory, expected a file path")
+
+
+# --------------------------------------------------------------------------- run
+
+
+def _configure_run(parser: argparse.ArgumentParser) -> None:
+    _add_case_arguments(parser)
+    parser.add_argument(
+        "--out", required=True, type=Path, metavar="OUT.nc", help="NetCDF file for the records"
+    )
+    parser.add_argument(
+        "--snapshots",
+        type=Path,
+        metavar="SNAP.nc",
+        help="NetCDF file for particle snapshots every run.snapshot_dt (requires that key)",
+    )
+    parser.add_argument(
+        "--no-progress",
+        dest="progress",
+        action="store_false",
+        default=None,
+        help="do not show a progress bar (default: the case's run.progress)",
+    )
+
+
+def _summary(ds, out: Path) -> str:
+    a = ds.attrs
+    return (
+        f"{PROG}: {a.get('status', '?')}: {a['n_particles']} particles, {a['n_steps']} steps, "
+        f"wall time {a['wall_time_s']:.1f} s (compile {a['compile_time_s']:.1f} s), "
+        f"{a['particle_steps_per_s']:.3g} particle-steps/s -> {out}"
+    )
+
+
+@command("run", "run a case forward and write its records to NetCDF", _configure_run)
+def _run(args: argparse.Namespace) -> int:
+    from . import _api
+    from ._output import write_netcdf
+    from ._simulate import SimulationError
+
+    case = _load(args)
+    _check_output_path(args.out, "--out")
+    if args.snapshots is not None:
+        if case.run.snapshot_dt is None:
+            raise UsageError(
+                f"--snapshots {args.snapshots}: requires run.snapshot_dt in the case "
+                "(e.g. --set run.snapshot_dt=0.5)"
+            )
+        _check_output_path(args.snapshots, "--snapshots")
+
+    status = EXIT_OK
+    with warnings.catch_warnings():
+        # The API warns on Ctrl-C; the CLI reports that itself below.
+        warnings.filterwarnings("ignore", message="run interrupted", category=UserWarning)
+        try:
+            ds = _api.run(case, progress=args.progress, snapshots=args.snapshots)
+        except SimulationError as error:
+            if error.result is None:
+                _error(f"run failed: {error}")
+                return EXIT_FAILED
+            ds, status = error.result, EXIT_FAILED
+            _error(f"run failed: {error}")
+        except KeyboardInterrupt:  # before the time loop (set-up, compilation): nothing to keep
+            _note("interrupted before any records were computed; nothing written")
+            return EXIT_INTERRUPTED
+
+    if ds.attrs.get("status") == "interrupted":
+        status = EXIT_INTERRUPTED
+        _note(
+            f"interrupted at t = {float(ds.time[-1]):.3f} s: writing the records so far "
+            "(attribute complete = 0)"
+        )
+    write_netcdf(ds, args.out)
+    if status == EXIT_FAILED:
+        _note(f"partial records up to t = {float(ds.time[-1]):.3f} s written to {args.out}")
+    print(_summary(ds, args.out))
+    return status
+
+
+# --------------------------------------------------------------------------- entry point
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="sphjax: a differentiable WCSPH numerical wave flume in JAX.",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for cmd in COMMANDS.values():
+        cmd.configure(sub.add_parser(cmd.name, help=cmd.help, description=cmd.help))
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``sphjax`` command line with ``argv`` (default ``sys.argv[1:]``); the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(None if argv is None else [str(a) for a in argv])
+    except SystemExit as exit_:  # argparse: --help/--version (0) or a usage error (2)
+        return exit_.code if isinstance(exit_.code, int) else EXIT_USAGE
+    try:
+        return COMMANDS[args.command].handler(args)
+    except (CaseError, UsageError) as error:
+        _error(str(error))
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        _note("interrupted")
+        return EXIT_INTERRUPTED

@@ -1,0 +1,102 @@
+"""Tests of the command line (sphjax._cli): one tiny forward run, case errors, ``--help``."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+import sphjax._api
+from sphjax._cli import main
+from sphjax._simulate import SimulationError
+
+ROOT = Path(__file__).resolve().parents[1]
+STILL_TANK = str(ROOT / "experiments" / "still_tank.toml")
+
+
+def test_run_writes_netcdf_with_units_and_configuration(tmp_path, capsys):
+    out = tmp_path / "o.nc"
+    argv = ["run", STILL_TANK, "--out", out, "--set", "run.t_end=0.1", "--no-progress"]
+    assert main(argv) == 0
+    assert str(out) in capsys.readouterr().out  # the summary names the output
+
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        units = {"eta": "m", "u": "m s-1", "p": "Pa", "kinetic_energy": "J m-1"}
+        for name, unit in units.items():
+            assert ds[name].attrs["units"] == unit, name
+        config = json.loads(ds.attrs["configuration"])
+        assert config["run"]["t_end"] == 0.1
+        assert ds.attrs["complete"] == 1
+
+        # Hydrostatic pressure at the deep probe: p = rho0 * g * (-z), within 10 %.
+        deep = int(np.argmin(ds.probe_z.values))
+        z = float(ds.probe_z[deep])
+        rho0, g = config["solver"]["rho0"], config["solver"]["gravity"]
+        p = ds.p.isel(probe=deep).values
+        np.testing.assert_allclose(p, rho0 * g * -z, rtol=0.10)
+
+
+def test_invalid_value_is_a_case_error(tmp_path, capsys):
+    code = main(["run", STILL_TANK, "--out", tmp_path / "o.nc", "--set", "tank.dp=-1"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith("sphjax: error:")
+    assert "tank.dp" in err and "-1" in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "o.nc").exists()
+
+
+def test_unknown_key_is_a_case_error(tmp_path, capsys):
+    code = main(["run", STILL_TANK, "--out", tmp_path / "o.nc", "--set", "tank.foo=1"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "tank.foo" in err
+
+
+def test_missing_output_directory_is_named(tmp_path, capsys):
+    missing = tmp_path / "nowhere"
+    code = main(["run", STILL_TANK, "--out", missing / "o.nc"])
+    assert code == 2
+    assert str(missing) in capsys.readouterr().err
+
+
+def _partial_dataset(status: str) -> xr.Dataset:
+    """A stand-in for a run's partial records (no simulation needed)."""
+    facts = {"n_particles": 10, "n_steps": 4, "wall_time_s": 1.0, "compile_time_s": 0.5}
+    attrs = {"complete": 0, "status": status, "particle_steps_per_s": 80.0, **facts}
+    return xr.Dataset({"eta": (("time",), [0.0, 0.01])}, {"time": [0.0, 0.05]}, attrs)
+
+
+def test_blow_up_writes_partial_records_and_returns_1(tmp_path, capsys, monkeypatch):
+    message = "blow-up at t = 0.0500 s (step 40): NaN in the state"
+
+    def blow_up(case, **kwargs):
+        raise SimulationError(message, _partial_dataset("failed"))
+
+    monkeypatch.setattr(sphjax._api, "run", blow_up)
+    out = tmp_path / "o.nc"
+    assert main(["run", STILL_TANK, "--out", out, "--no-progress"]) == 1
+    assert message in capsys.readouterr().err
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["complete"] == 0 and ds.sizes["time"] == 2
+
+
+def test_interrupt_writes_partial_records_and_returns_130(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(sphjax._api, "run", lambda case, **kw: _partial_dataset("interrupted"))
+    out = tmp_path / "o.nc"
+    assert main(["run", STILL_TANK, "--out", out, "--no-progress"]) == 130
+    assert "interrupted" in capsys.readouterr().err
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["complete"] == 0
+
+
+def test_python_m_sphjax_help():
+    proc = subprocess.run(
+        [sys.executable, "-m", "sphjax", "--help"], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "run" in proc.stdout

@@ -1,0 +1,80 @@
+"""Linear wave theory and Biesel transfer functions against physics.md's check values."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sphjax
+
+
+def test_dispersion_check_values():
+    # physics.md: d = 0.66 m, T = 2 s gives L = 4.5237 m, kd = 0.9167, H/S0 = 0.9045.
+    k = sphjax.wavenumber(2.0, 0.66)
+    assert 2 * math.pi / k == pytest.approx(4.5237, abs=5e-4)
+    assert k * 0.66 == pytest.approx(0.9167, abs=5e-4)
+    assert sphjax.biesel_piston(k * 0.66) == pytest.approx(0.9045, abs=5e-4)
+
+
+@pytest.mark.parametrize("period,depth", [(0.5, 2.0), (1.0, 0.4), (2.0, 0.4), (8.0, 0.2)])
+def test_dispersion_relation_satisfied(period, depth):
+    k = sphjax.wavenumber(period, depth)
+    sigma = 2 * math.pi / period
+    assert sigma**2 == pytest.approx(9.81 * k * math.tanh(k * depth), rel=1e-12)
+
+
+def test_biesel_limits():
+    # Shallow water: H/S0 -> kd; deep water: H/S0 -> 2.
+    for kd in [1e-3, 1e-2]:
+        assert sphjax.biesel_piston(kd) == pytest.approx(kd, rel=1e-3)
+    assert sphjax.biesel_piston(20.0) == pytest.approx(2.0, rel=1e-9)
+    # Flap: -> kd/2 in shallow water, -> 2 in deep water.
+    assert sphjax.biesel_flap(1e-3) == pytest.approx(0.5e-3, rel=1e-3)
+    assert sphjax.biesel_flap(20.0) == pytest.approx(2.0, rel=0.06)
+
+
+def test_height_stroke_round_trip():
+    s = sphjax.piston_stroke(0.05, 1.3, 0.4)
+    assert sphjax.piston_height(s, 1.3, 0.4) == pytest.approx(0.05, rel=1e-12)
+
+
+def test_deep_and_shallow_limits_of_wavelength():
+    assert sphjax.wavelength(1.0, 10.0) == pytest.approx(9.81 / (2 * math.pi), rel=1e-9)
+    t, d = 20.0, 0.1
+    assert sphjax.wavelength(t, d) == pytest.approx(math.sqrt(9.81 * d) * t, rel=1e-3)
+    assert sphjax.group_speed(t, d) == pytest.approx(math.sqrt(9.81 * d), rel=1e-3)
+
+
+def test_linear_velocities():
+    h, t, d = 0.1, 2.0, 0.66
+    u_s, w_s = sphjax.linear_velocity_amplitudes(h, t, d, 0.0)
+    kd = sphjax.wavenumber(t, d) * d
+    sigma = 2 * math.pi / t
+    assert u_s == pytest.approx(0.5 * h * sigma / math.tanh(kd), rel=1e-12)
+    assert w_s == pytest.approx(0.5 * h * sigma, rel=1e-12)  # w at the surface = d eta / dt
+    u_b, w_b = sphjax.linear_velocity_amplitudes(h, t, d, -d)
+    assert w_b == pytest.approx(0.0, abs=1e-15)
+    assert u_b == pytest.approx(0.5 * h * sigma / math.sinh(kd), rel=1e-12)
+
+
+def test_breaking_checks_thesis_cases():
+    # physics.md: three of the thesis's four settings (d = 0.4 m) exceed a breaking limit;
+    # only T = 2 s, A = 0.125 m stays below both Miche's steepness and the H/d = 0.78 limit.
+    flags = {}
+    for t, amp in [(1, 0.25), (2, 0.25), (1, 0.125), (2, 0.125)]:
+        hgt = sphjax.piston_height(2 * amp, t, 0.4)
+        c = sphjax.breaking_checks(hgt, t, 0.4)
+        flags[(t, amp)] = c["breaks_steepness"] or c["breaks_depth"]
+    assert sum(flags.values()) == 3
+    assert not flags[(2, 0.125)]
+
+
+def test_jax_differentiable():
+    import jax
+
+    g = jax.grad(lambda s: sphjax.piston_height(s, 1.5, 0.4))(0.1)
+    assert float(g) == pytest.approx(float(sphjax.biesel_piston(sphjax.wavenumber(1.5, 0.4) * 0.4)))
+    dk = jax.grad(lambda t: sphjax.wavenumber(t, 0.4))(1.5)
+    fd = (sphjax.wavenumber(1.5 + 1e-6, 0.4) - sphjax.wavenumber(1.5 - 1e-6, 0.4)) / 2e-6
+    assert float(dk) == pytest.approx(fd, rel=1e-5)
+    assert np.isfinite(float(dk))
