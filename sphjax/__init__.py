@@ -4,6 +4,7 @@ __version__ = "0.1.0"
 
 from ._analysis import first_harmonic, steady_window, wave_height, zero_crossing_height
 from ._api import run
+from ._calibrate import CalibrationResult, calibrate
 from ._config import (
     Case,
     CaseError,
@@ -18,6 +19,7 @@ from ._config import (
 )
 from ._kernels import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel
 from ._output import configuration, write_netcdf
+from ._rollout import NeighborOverflowError, Rollout, make_rollout
 from ._simulate import SimulationError
 from ._theory import (
     biesel_flap,
@@ -36,13 +38,16 @@ from ._wavemaker import WavemakerParams, paddle_motion
 
 __all__ = [
     "CUBIC",
+    "CalibrationResult",
     "KERNELS",
     "WENDLAND",
     "Case",
     "CaseError",
     "Gauges",
     "Kernel",
+    "NeighborOverflowError",
     "Probes",
+    "Rollout",
     "Run",
     "SimulationError",
     "Solver",
@@ -52,12 +57,14 @@ __all__ = [
     "biesel_flap",
     "biesel_piston",
     "breaking_checks",
+    "calibrate",
     "configuration",
     "first_harmonic",
     "get_kernel",
     "group_speed",
     "linear_velocity_amplitudes",
     "load_case",
+    "make_rollout",
     "mean_wave_energy",
     "paddle_motion",
     "parse_set_arguments",

@@ -1,4 +1,4 @@
-"""The ``sphjax`` command line: ``sphjax run CASE.toml --out OUT.nc [--set section.key=value]``.
+"""The ``sphjax`` command line: ``sphjax run|calibrate CASE.toml ... [--set section.key=value]``.
 
 Subcommands are small functions registered in :data:`COMMANDS` with :func:`command`; each gets
 its argparse sub-parser through ``configure`` and returns an exit code. Exit codes: 0 success,
@@ -165,6 +165,68 @@ def _run(args: argparse.Namespace) -> int:
         _note(f"partial records up to t = {float(ds.time[-1]):.3f} s written to {args.out}")
     print(_summary(ds, args.out))
     return status
+
+
+# --------------------------------------------------------------------------- calibrate
+
+
+def _configure_calibrate(parser: argparse.ArgumentParser) -> None:
+    _add_case_arguments(parser)
+    parser.add_argument(
+        "--target-height", required=True, type=float, metavar="H", help="target wave height [m]"
+    )
+    parser.add_argument(
+        "--gauge-x", required=True, type=float, metavar="X", help="gauge position [m] (a gauges.x)"
+    )
+    parser.add_argument("--out", type=Path, metavar="RESULT.nc", help="NetCDF for the history")
+    parser.add_argument("--rtol", type=float, default=0.01, help="relative tolerance on H")
+    parser.add_argument("--max-iter", type=int, default=10, help="at most this many runs")
+    parser.add_argument(
+        "--mode", choices=("forward", "reverse"), default="forward", help="differentiation mode"
+    )
+
+
+@command(
+    "calibrate",
+    "calibrate the paddle stroke to a target wave height at a gauge (gradient descent)",
+    _configure_calibrate,
+)
+def _calibrate(args: argparse.Namespace) -> int:
+    from ._calibrate import calibrate
+    from ._output import write_netcdf
+
+    case = _load(args)
+    if args.out is not None:
+        _check_output_path(args.out, "--out")
+    try:
+        result = calibrate(
+            case,
+            target_height=args.target_height,
+            gauge_x=args.gauge_x,
+            rtol=args.rtol,
+            max_iter=args.max_iter,
+            mode=args.mode,
+            verbose=True,
+        )
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    if args.out is not None:
+        hist = result.history.assign_attrs(
+            configuration=case.to_json(),
+            calibrated_stroke_m=float(result.stroke),
+            achieved_height_m=float(result.height),
+            target_height_m=float(result.target_height),
+            gauge_x_m=args.gauge_x,
+            converged=int(bool(result.converged)),
+        )
+        write_netcdf(hist, args.out)
+    state = "converged" if result.converged else "NOT converged"
+    print(
+        f"calibrated stroke: {float(result.stroke):.6g} m  (height {float(result.height):.6g} m "
+        f"at x = {args.gauge_x} m, target {args.target_height} m; {state} after "
+        f"{result.iterations} runs)"
+    )
+    return EXIT_OK if result.converged else EXIT_FAILED
 
 
 # --------------------------------------------------------------------------- entry point

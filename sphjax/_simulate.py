@@ -69,13 +69,18 @@ def default_params(case, dtype=None) -> WavemakerParams:
     return WavemakerParams.create(stroke, period, wm.phase, wm.ramp_periods, dtype)
 
 
-def prepare(case, max_stroke: float | None = None) -> Setup:
-    """Resolve ``case`` into a ``Setup``; ``max_stroke`` [m] sizes the paddle's room to move."""
+def prepare(case, max_stroke: float | None = None, min_period: float | None = None) -> Setup:
+    """Resolve ``case`` into a ``Setup``.
+
+    max_stroke [m], min_period [s]: the largest stroke and shortest period the run (or a sweep
+    or calibration sharing this set-up) will use; they size the paddle's room to move and the
+    flow-speed allowance of the time step. Default: the case's own.
+    """
     dtype = resolve_dtype(case.solver.dtype)
     const = constants_from_case(case)
     params = default_params(case, dtype)
     stroke = float(params.stroke) if max_stroke is None else max_stroke
-    period = float(params.period)
+    period = float(params.period) if min_period is None else min_period
     paddle_speed = 0.5 * stroke * 2 * math.pi / period
     dt_bound = stable_time_step(const, case.solver.cfl, max_speed=paddle_speed)
     steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))

@@ -122,7 +122,7 @@ def test_full_toml_loads(case_file):
     assert case.solver.cfl == 0.15
     assert case.solver.dtype == "float64"
     assert case.solver.shepard_every == 30
-    assert case.solver.h_factor == 1.3
+    assert case.solver.h_factor == 1.6
     assert case.solver.rho0 == 1000.0
     assert case.solver.gravity == 9.81
 
@@ -462,7 +462,7 @@ def test_to_dict_is_fully_resolved(case_file):
     data = load_case(case_file).to_dict()
     assert set(data) == {"name", "tank", "wavemaker", "gauges", "probes", "run", "solver"}
     assert data["tank"]["dp"] == 0.02
-    assert data["solver"]["h_factor"] == 1.3  # defaults included
+    assert data["solver"]["h_factor"] == 1.6  # defaults included
     assert data["gauges"]["x"] == [1.0, 2.5, 4.0]
     assert data["probes"]["points"] == [[2.0, -0.25], [3.0, 0.0]]
     assert data["wavemaker"]["stroke"] is None

@@ -1,0 +1,128 @@
+"""Forward throughput of the full wave-flume step: particle-steps per second.
+
+    python benchmarks/throughput.py [--json OUT.json] [--sizes 5000,20000,80000]
+                                    [--dtypes float32,float64] [--seconds 5]
+
+The case is a piston wave flume 10 m long and 0.4 m deep (regular waves, T = 1.2 s, H = 0.05 m)
+with the default solver (Wendland, h = 1.6 dp, delta-SPH, dynamic boundaries): dp is chosen so
+that fluid + boundary particles are close to each requested size. One "step" is a full
+symplectic step: two rate evaluations, two neighbour-list updates (rebuilt when a particle has
+moved half the skin), boundary kinematics and health checks, in a jitted ``lax.scan``. Compile
+time is reported separately; the rate is the best of three timed scans after a warm-up.
+Device, versions and the machine load are recorded with the results.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import time
+
+import jax
+import jax.numpy as jnp
+
+
+def flume_case(n_target: int, dtype: str):
+    import sphjax
+
+    length, depth = 10.0, 0.4
+    layers = max(4, round(depth / math.sqrt(length * depth / n_target)))
+    dp = depth / layers
+    return sphjax.Case.from_dict(
+        {
+            "name": f"throughput_{n_target}",
+            "tank": {"length": length, "depth": depth, "dp": dp},
+            "wavemaker": {"period": 1.2, "height": 0.05},
+            "gauges": {"x": [2.0]},
+            "run": {"t_end": 1.0, "output_dt": 0.1, "progress": False},
+            "solver": {"dtype": dtype},
+        }
+    )
+
+
+def measure(case, seconds: float) -> dict:
+    from sphjax._simulate import prepare
+
+    setup = prepare(case)
+    n = setup.layout.n_particles
+    nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
+    state = jax.jit(setup.init_fn)(nbrs, setup.params)
+
+    def run(state, nbrs, params, steps):
+        def body(carry, _):
+            return setup.step_fn(carry[0], carry[1], params), None
+
+        return jax.lax.scan(body, (state, nbrs), None, length=steps)[0]
+
+    # Size the timed scan to about `seconds` from a rough 1e6 particle-steps/s guess.
+    steps = int(max(20, min(4000, seconds * 1e6 / n)))
+    fn = jax.jit(run, static_argnums=3)
+    t0 = time.perf_counter()
+    lowered = fn.lower(state, nbrs, setup.params, steps)
+    compiled = lowered.compile()
+    compile_s = time.perf_counter() - t0
+    state, nbrs = jax.block_until_ready(compiled(state, nbrs, setup.params))  # warm-up
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        state, nbrs = jax.block_until_ready(compiled(state, nbrs, setup.params))
+        times.append(time.perf_counter() - t0)
+    best = min(times)
+    return {
+        "n_particles": n,
+        "n_fluid": setup.layout.n_fluid,
+        "dp_m": case.tank.dp,
+        "dtype": case.solver.dtype,
+        "steps": steps,
+        "neighbor_capacity": int(nbrs.idx.shape[1]),
+        "compile_time_s": compile_s,
+        "seconds_per_step": best / steps,
+        "particle_steps_per_s": n * steps / best,
+        "median_particle_steps_per_s": n * steps / sorted(times)[1],
+        "overflow": bool(nbrs.did_buffer_overflow),
+        "healthy": int(state.status) == 0,
+    }
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", help="write results to this JSON file")
+    ap.add_argument("--sizes", default="5000,20000,80000")
+    ap.add_argument("--dtypes", default="float32,float64")
+    ap.add_argument("--seconds", type=float, default=5.0, help="target length of a timed scan")
+    args = ap.parse_args(argv)
+    import sphjax
+
+    results = []
+    for dtype in args.dtypes.split(","):
+        for n in (int(s) for s in args.sizes.split(",")):
+            r = measure(flume_case(n, dtype), args.seconds)
+            results.append(r)
+            print(
+                f"{r['dtype']:8s} N = {r['n_particles']:6d}  "
+                f"{r['particle_steps_per_s']:.3e} particle-steps/s  "
+                f"({1e3 * r['seconds_per_step']:.2f} ms/step, compile {r['compile_time_s']:.1f} s)",
+                flush=True,
+            )
+    out = {
+        "benchmark": "throughput",
+        "device": str(jax.devices()[0]),
+        "platform": jax.default_backend(),
+        "jax_version": jax.__version__,
+        "sphjax_version": sphjax.__version__,
+        "python": platform.python_version(),
+        "cpu_count": os.cpu_count(),
+        "load_average": os.getloadavg(),
+        "results": results,
+    }
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(out, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,224 @@
+"""Wavemaker calibration by gradient descent through the simulation (optax).
+
+A laboratory operator calibrates a paddle by running, measuring the wave height at a gauge and
+scaling the stroke. ``calibrate`` does the same with exact derivatives: it minimises
+loss = 1/2 (log H(S) - log H*)^2 over u = log S, where H(S) is the first-harmonic wave height at
+the gauge in its steady window (``sphjax.wave_height`` measures runs the same way). Working in
+log S keeps the stroke positive, and since H is nearly proportional to S (Biesel) the gradient
+step with learning rate 1 is close to a Newton step: the default optimiser is ``optax.sgd(1.0)``.
+The stroke is kept within (0, max_stroke], the room the paddle has in the tank.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+import xarray as xr
+
+from ._analysis import steady_window
+from ._rollout import Rollout, check_health, make_rollout
+from ._theory import piston_stroke
+
+
+def window_weights(times, window) -> np.ndarray:
+    """0/1 weights selecting ``times`` inside ``window`` = (t0, t1) [s]."""
+    times = np.asarray(times)
+    return ((times >= window[0]) & (times <= window[1])).astype(float)
+
+
+def weighted_harmonic_height(times, eta, period, weights):
+    """First-harmonic height 2 a1 [m] of ``eta`` under 0/1 ``weights`` (differentiable)."""
+    t = jnp.asarray(times, eta.dtype)
+    w = jnp.asarray(weights, eta.dtype)
+    sigma = 2.0 * jnp.pi / period
+    basis = jnp.stack([jnp.cos(sigma * t), jnp.sin(sigma * t), jnp.ones_like(t)], axis=1)
+    bw = basis * w[:, None]
+    coef = jnp.linalg.solve(bw.T @ basis, bw.T @ eta)
+    return 2.0 * jnp.hypot(coef[0], coef[1])
+
+
+def measurement_window(case, gauge_x: float, period: float | None = None, min_periods=2.0):
+    """Steady window (t0, t1) [s] at ``gauge_x`` for ``case`` (optionally at another period)."""
+    config = case.to_dict()
+    if period is not None:
+        config["wavemaker"]["period"] = float(period)
+    t0, t1 = steady_window(config, gauge_x)
+    period = config["wavemaker"]["period"]
+    if t1 - t0 < min_periods * period:
+        raise ValueError(
+            f"gauge_x = {gauge_x}: the steady window ({t0:.3g}, {t1:.3g}) s holds "
+            f"{(t1 - t0) / period:.2f} periods, fewer than {min_periods}: lengthen run.t_end, "
+            "move the gauge closer to the paddle or lengthen the tank"
+        )
+    return t0, t1
+
+
+def make_height_fn(rollout: Rollout, gauge_x: float):
+    """``height(params, weights) -> (H [m], health)``: the differentiable measurement.
+
+    weights: 0/1 window weights over ``rollout.times`` (see ``window_weights``).
+    """
+    gi = rollout.gauge_index(gauge_x)
+    times = rollout.times
+
+    def height(params, weights):
+        obs, health = rollout(params)
+        return weighted_harmonic_height(times, obs["eta"][:, gi], params.period, weights), health
+
+    return height
+
+
+@dataclasses.dataclass(frozen=True)
+class CalibrationResult:
+    """Result of ``calibrate``.
+
+    stroke: calibrated full stroke S0 [m] (array over targets for several targets);
+    height: wave height achieved with it [m]; target_height [m]; converged: whether the
+    relative tolerance was met; iterations: simulations run; history: Dataset over
+    ``iteration`` of stroke, height, loss and gradient (d loss / d stroke).
+    """
+
+    stroke: float | np.ndarray
+    height: float | np.ndarray
+    target_height: float | np.ndarray
+    converged: bool | np.ndarray
+    iterations: int
+    history: xr.Dataset
+
+
+def calibrate(
+    case,
+    target_height,
+    gauge_x: float,
+    *,
+    period=None,
+    stroke0=None,
+    rtol: float = 0.01,
+    max_iter: int = 10,
+    mode: str = "forward",
+    optimizer: optax.GradientTransformation | None = None,
+    max_stroke: float | None = None,
+    window: tuple[float, float] | None = None,
+    verbose: bool = False,
+) -> CalibrationResult:
+    """Calibrate the paddle stroke so the wave height at ``gauge_x`` [m] is ``target_height`` [m].
+
+    Several targets at once: pass ``target_height`` and ``period`` [s] as equal-length lists;
+    each member is calibrated at its own period in one vmapped program.
+    stroke0: starting stroke [m] (default: Biesel's for the target); rtol: stop when every
+    |H - H*| / H* < rtol; mode: "forward" (jax.jvp: no stored history, best for one parameter)
+    or "reverse" (jax.value_and_grad through the checkpointed scan); optimizer: an optax
+    transformation over log-stroke (default ``optax.sgd(1.0)``); max_stroke: upper limit [m]
+    (default: 3x the largest starting stroke, and at most the tank length); window: measurement
+    window (t0, t1) [s] (default: each member's steady window).
+    """
+    if mode not in ("forward", "reverse"):
+        raise ValueError(f"mode = {mode!r}: must be one of 'forward', 'reverse'")
+    if case.wavemaker.kind != "piston":
+        raise ValueError(f"wavemaker.kind = {case.wavemaker.kind!r}: calibration needs 'piston'")
+    several = np.ndim(target_height) > 0
+    targets = np.atleast_1d(np.asarray(target_height, float))
+    if np.any(~np.isfinite(targets)) or np.any(targets <= 0):
+        raise ValueError(f"target_height = {target_height!r}: must be positive wave heights [m]")
+    periods = np.atleast_1d(
+        np.asarray(case.wavemaker.period if period is None else period, float)
+    )
+    if periods.size == 1 and targets.size > 1:
+        periods = np.full(targets.size, periods[0])
+    if periods.shape != targets.shape:
+        raise ValueError(
+            f"period = {period!r}: give one period per target_height ({targets.size} targets)"
+        )
+    depth = case.tank.depth
+    start = (
+        np.array([float(piston_stroke(h, t, depth)) for h, t in zip(targets, periods, strict=True)])
+        if stroke0 is None
+        else np.broadcast_to(np.asarray(stroke0, float), targets.shape).copy()
+    )
+    if np.any(start <= 0):
+        raise ValueError(f"stroke0 = {stroke0!r}: must be positive [m]")
+    max_stroke = (
+        min(3.0 * float(start.max()), case.tank.length) if max_stroke is None else max_stroke
+    )
+    if max_stroke <= float(start.max()):
+        raise ValueError(f"max_stroke = {max_stroke}: must exceed the starting stroke {start}")
+    rollout = make_rollout(case, max_stroke=max_stroke, min_period=float(periods.min()))
+    windows = [window or measurement_window(case, gauge_x, t) for t in periods]
+    weights = jnp.asarray(np.stack([window_weights(rollout.times, w) for w in windows]))
+    height_fn = make_height_fn(rollout, gauge_x)
+
+    def member(log_s, period_, weight, target):
+        def height_of(log_s):
+            params = rollout.params._replace(stroke=jnp.exp(log_s), period=period_)
+            return height_fn(params, weight)
+
+        if mode == "forward":
+            (h, health), (dh, _) = jax.jvp(height_of, (log_s,), (jnp.ones_like(log_s),))
+        else:
+            (h, vjp, health) = jax.vjp(height_of, log_s, has_aux=True)
+            (dh,) = vjp(jnp.ones_like(h))
+        resid = jnp.log(h) - jnp.log(target)
+        return h, 0.5 * resid**2, resid * dh / h, health  # dh is dH/dlogS
+
+    step = jax.jit(jax.vmap(member))
+    opt = optimizer or optax.sgd(1.0)
+    log_s = jnp.log(jnp.asarray(start, rollout.setup.dtype))
+    opt_state = opt.init(log_s)
+    lo, hi = -math.inf, math.log(max_stroke)
+    rows = []
+    converged = np.zeros(targets.shape, bool)
+    period_j = jnp.asarray(periods, rollout.setup.dtype)
+    target_j = jnp.asarray(targets, rollout.setup.dtype)
+    for it in range(max_iter):
+        h, loss, grad, health = step(log_s, period_j, weights, target_j)
+        check_health(rollout, health)
+        h, loss, grad = (np.asarray(a, float) for a in (h, loss, grad))
+        stroke = np.exp(np.asarray(log_s, float))
+        rows.append((stroke, h, loss, grad / stroke))  # d loss / d stroke
+        if verbose:
+            print(f"iteration {it}: stroke {stroke} m -> height {h} m (target {targets} m)")
+        converged = np.abs(h - targets) / targets < rtol
+        if converged.all():
+            break
+        updates, opt_state = opt.update(jnp.asarray(grad), opt_state, log_s)
+        # Members that converged stay where they are.
+        updates = jnp.where(jnp.asarray(converged), 0.0, updates)
+        log_s = jnp.clip(optax.apply_updates(log_s, updates), lo, hi)
+    history = _history(rows, periods, targets)
+    best = np.array([r[0] for r in rows])[-1]
+    achieved = np.array([r[1] for r in rows])[-1]
+
+    def pick(a):
+        return a if several else a.item()
+
+    return CalibrationResult(
+        stroke=pick(best),
+        height=pick(achieved),
+        target_height=pick(targets),
+        converged=pick(converged),
+        iterations=len(rows),
+        history=history,
+    )
+
+
+def _history(rows, periods, targets) -> xr.Dataset:
+    stroke, height, loss, grad = (np.array([r[i] for r in rows]) for i in range(4))
+    dims = ("iteration", "member")
+    return xr.Dataset(
+        {
+            "stroke": (dims, stroke, {"units": "m", "long_name": "full paddle stroke S0"}),
+            "height": (dims, height, {"units": "m", "long_name": "first-harmonic wave height"}),
+            "loss": (dims, loss, {"units": "1", "long_name": "1/2 (log H - log H*)^2"}),
+            "gradient": (dims, grad, {"units": "m-1", "long_name": "d loss / d stroke"}),
+        },
+        coords={
+            "iteration": np.arange(len(rows)),
+            "period": ("member", periods, {"units": "s"}),
+            "target_height": ("member", targets, {"units": "m"}),
+        },
+    )

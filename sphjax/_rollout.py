@@ -1,0 +1,179 @@
+"""A differentiable rollout: fixed time step, fixed neighbour capacity, checkpointed scan.
+
+``rollout = make_rollout(case)`` gives a pure function ``rollout(params) -> (observations,
+health)`` of the dynamic wavemaker parameters (a ``WavemakerParams`` PyTree), jitted once:
+changing parameters never recompiles. Only the observations are kept, not the particle history.
+
+Memory: the scan over records is split into segments of ``segment_outputs`` records; each
+segment and each time step is rematerialised (``jax.checkpoint``) in the backward pass, so
+reverse mode stores one carry per segment, one per step of the segment being differentiated,
+and the residuals of a single step: roughly (n_records / segment_outputs + segment_outputs *
+steps_per_output) carries instead of every step's residuals. Forward mode (``jax.jvp``) stores
+no history at all.
+
+Neighbour capacity is fixed for the whole rollout (a differentiated program cannot re-allocate):
+``health['overflow']`` reports an overflow, and ``check_health`` turns it into a clear error.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ._analysis import first_harmonic
+from ._integrator import OK, STATUS_MESSAGES
+from ._neighbors import capacity, did_overflow
+from ._simulate import Setup, prepare
+from ._wavemaker import WavemakerParams
+
+
+class NeighborOverflowError(RuntimeError):
+    """The fixed neighbour capacity of a differentiated rollout was exceeded."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Rollout:
+    """A jitted, differentiable ``params -> (observations, health)`` for one static set-up.
+
+    setup: the static ``Setup``; times: record times (n_records,) [s]; params: the case's own
+    parameters; fn: the pure function (call the object itself); segment_outputs: records per
+    checkpointed segment; neighbor_capacity: the fixed neighbours per particle.
+    """
+
+    setup: Setup
+    times: np.ndarray
+    params: WavemakerParams
+    fn: Any
+    segment_outputs: int
+    neighbor_capacity: int
+
+    def __call__(self, params: WavemakerParams):
+        return self.fn(params)
+
+    def with_params(self, **values) -> WavemakerParams:
+        """The case's parameters with some replaced, e.g. ``with_params(stroke=0.1)``."""
+        return self.params._replace(
+            **{k: jnp.asarray(v, self.setup.dtype) for k, v in values.items()}
+        )
+
+    def gauge_index(self, gauge_x: float) -> int:
+        gx = np.asarray(self.setup.case.gauges.x, float)
+        if gx.size == 0:
+            raise ValueError("gauges.x = []: the case has no gauge to measure a wave height at")
+        i = int(np.argmin(np.abs(gx - gauge_x)))
+        if abs(gx[i] - gauge_x) > 1e-9 * max(1.0, abs(gauge_x)):
+            raise ValueError(
+                f"gauge_x = {gauge_x}: not a gauge of this case; gauges.x = {list(gx)}"
+            )
+        return i
+
+
+def _divisor_near(n: int, target: float) -> int:
+    divisors = [d for d in range(1, n + 1) if n % d == 0]
+    return min(divisors, key=lambda d: (abs(d - target), d))
+
+
+def make_rollout(
+    case,
+    *,
+    max_stroke: float | None = None,
+    min_period: float | None = None,
+    segment_outputs: int | None = None,
+    checkpoint: bool = True,
+) -> Rollout:
+    """Build the differentiable rollout of ``case``.
+
+    max_stroke [m], min_period [s]: the largest stroke and shortest period the rollout will be
+    called with (they size the paddle's room and the time step; default: 2x the case's stroke
+    and its period). segment_outputs: records per checkpointed segment (default ~sqrt of the
+    record count). checkpoint: rematerialise segments and steps in reverse mode.
+    """
+    stroke0 = case.wavemaker.resolved_stroke(case.tank.depth)
+    max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
+    setup = prepare(case, max_stroke=max_stroke, min_period=min_period)
+    n_out = setup.n_outputs
+    seg = segment_outputs or _divisor_near(n_out, math.sqrt(n_out))
+    if n_out % seg:
+        raise ValueError(
+            f"segment_outputs = {seg}: must divide the number of records {n_out} "
+            "(run.t_end / run.output_dt)"
+        )
+    n_seg = n_out // seg
+    nbrs0 = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
+    step_fn, observe, dt, spo = setup.step_fn, setup.observe, setup.dt, setup.steps_per_output
+    remat = jax.checkpoint if checkpoint else (lambda f: f)
+
+    def rollout(params: WavemakerParams):
+        state = setup.init_fn(nbrs0, params)
+        obs0 = observe(state, params, jnp.zeros((), setup.dtype))
+
+        @remat
+        def one_step(carry, params):
+            return step_fn(carry[0], carry[1], params)
+
+        def one_output(carry, params):
+            carry, _ = jax.lax.scan(lambda c, _: (one_step(c, params), None), carry, None, spo)
+            s = carry[0]
+            return carry, observe(s, params, s.step.astype(setup.dtype) * dt)
+
+        @remat
+        def segment(carry, params):
+            return jax.lax.scan(lambda c, _: one_output(c, params), carry, None, seg)
+
+        (state, nbrs), obs = jax.lax.scan(
+            lambda c, _: segment(c, params), (state, nbrs0), None, n_seg
+        )
+        obs = jax.tree.map(
+            lambda a0, a: jnp.concatenate([a0[None], a.reshape((n_out,) + a.shape[2:])]),
+            obs0,
+            obs,
+        )
+        health = {
+            "overflow": did_overflow(nbrs),
+            "status": state.status,
+            "fail_step": state.fail_step,
+            "n_escaped": jnp.sum(~state.active),
+        }
+        return obs, health
+
+    times = np.arange(n_out + 1) * spo * dt
+    return Rollout(setup, times, setup.params, jax.jit(rollout), seg, capacity(nbrs0))
+
+
+def check_health(rollout: Rollout, health) -> None:
+    """Raise a clear error if a rollout overflowed its neighbour list or blew up."""
+    health = jax.tree.map(np.asarray, health)
+    if np.any(health["overflow"]):
+        cap = rollout.setup.case.solver.neighbor_capacity
+        raise NeighborOverflowError(
+            "the neighbour list overflowed during a differentiated rollout (its capacity is "
+            f"fixed at {rollout.neighbor_capacity} neighbours per particle), so its values and "
+            "gradients are wrong. Raise solver.neighbor_capacity (now "
+            f"{cap}; try {cap * 1.5:.3g}), e.g. overrides={{'solver.neighbor_capacity': "
+            f"{cap * 1.5:.3g}}}."
+        )
+    status = np.atleast_1d(health["status"])
+    if np.any(status != OK):
+        i = int(np.flatnonzero(status != OK)[0])
+        step = int(np.atleast_1d(health["fail_step"])[i])
+        raise RuntimeError(
+            f"rollout blew up at t = {step * rollout.setup.dt:.4f} s (step {step}): "
+            f"{STATUS_MESSAGES[int(status[i])]}"
+        )
+
+
+def harmonic_height(times, eta, period, window):
+    """Differentiable first-harmonic wave height 2 a1 [m] of ``eta`` over ``window`` (t0, t1).
+
+    times (T,) [s] (static NumPy); eta (T,) [m]; period [s] (may be traced).
+    """
+    times = np.asarray(times)
+    sel = np.flatnonzero((times >= window[0]) & (times <= window[1]))
+    t = jnp.asarray(times[sel], eta.dtype)
+    amp, _, _ = first_harmonic(t, eta[sel], period)
+    return 2.0 * amp

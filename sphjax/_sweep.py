@@ -1,0 +1,598 @@
+"""Parameter sweeps: many wavemaker settings of one case as ONE vmapped program.
+
+``sweep(case, period=[...], stroke=[...])`` (or ``height=[...]``) runs every member of the
+period x stroke (or period x height) grid with a single static set-up: the box, the paddle's
+room and the time step are sized for the largest stroke and the shortest period of the whole
+sweep, so every member shares one compiled chunk, ``jax.vmap``-ed over the batch of
+``WavemakerParams``, particle states and neighbour lists. The host drives the chunks like
+``simulate`` does: after each chunk, if any member's neighbour list overflowed, the shared
+capacity is enlarged and the chunk is redone for all members; a member that blows up raises
+``SimulationError``.
+
+With several local devices the batch axis is sharded across them (the batch is padded to a
+multiple of the device count with copies of the last member); with ``scheduler="dask"`` the
+members are split into tasks that each run the local vmapped sweep in a Dask worker, with the
+same static set-up as the local path.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import json
+import math
+import numbers
+import os
+import time
+import warnings
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import xarray as xr
+
+from ._analysis import first_harmonic, steady_window
+from ._config import Case, load_case
+from ._integrator import OK, STATUS_MESSAGES
+from ._neighbors import capacity, did_overflow
+from ._output import VARIABLES, _attr, _versions
+from ._simulate import SimulationError, _chunk_size, _progress_bar, make_chunk, prepare
+from ._theory import piston_stroke
+from ._wavemaker import WavemakerParams
+
+__all__ = ["sweep"]
+
+_DASK_HINT = "pip install sphjax[dask]"
+
+
+# --------------------------------------------------------------------------- arguments
+
+
+def _as_case(case) -> Case:
+    if isinstance(case, str | os.PathLike):
+        return load_case(case)
+    if not isinstance(case, Case):
+        raise TypeError(f"case = {case!r}: expected a sphjax.Case or a path to a TOML case file")
+    return case
+
+
+def _positive_list(name: str, value, unit: str) -> list[float]:
+    """``value`` (a positive number or a non-empty sequence of them) as a list of floats."""
+    items = [value] if isinstance(value, numbers.Real) else value
+    try:
+        items = list(items)
+    except TypeError:
+        raise ValueError(
+            f"{name} = {value!r}: expected a positive number or a non-empty list of "
+            f"positive numbers [{unit}]"
+        ) from None
+    if not items:
+        raise ValueError(
+            f"{name} = {value!r}: expected a non-empty list of positive numbers [{unit}]"
+        )
+    out = []
+    for i, v in enumerate(items):
+        ok = isinstance(v, numbers.Real) and not isinstance(v, bool | np.bool_)
+        if not ok or not math.isfinite(float(v)) or float(v) <= 0:
+            raise ValueError(
+                f"{name} = {value!r}: {name}[{i}] = {v!r} is not allowed; every {name} must be "
+                f"a finite number > 0 [{unit}]"
+            )
+        out.append(float(v))
+    return out
+
+
+def _members(case: Case, period, stroke, height):
+    """Resolve the sweep axes: (periods, second axis name, its values, stroke grid (P, S))."""
+    wm = case.wavemaker
+    if wm.kind != "piston":
+        raise ValueError(
+            f"case.wavemaker.kind = {wm.kind!r}: a sweep needs a piston wavemaker "
+            "(wavemaker.kind = 'piston')"
+        )
+    if stroke is not None and height is not None:
+        raise ValueError(
+            f"stroke = {stroke!r}, height = {height!r}: give at most one of stroke, height"
+        )
+    periods = _positive_list("period", wm.period if period is None else period, "s")
+    depth, g = case.tank.depth, case.solver.gravity
+    if height is not None:
+        heights = _positive_list("height", height, "m")
+        grid = np.array([[float(piston_stroke(h, p, depth, g)) for h in heights] for p in periods])
+        name, values = "height", heights
+    else:
+        if stroke is None:
+            stroke = wm.resolved_stroke(depth, g)
+        strokes = _positive_list("stroke", stroke, "m")
+        grid = np.array([[s for s in strokes] for _ in periods])
+        name, values = "stroke", strokes
+    bad = ~np.isfinite(grid) | (grid / 2 >= case.tank.length)
+    if bad.any():
+        i, j = map(int, np.argwhere(bad)[0])
+        raise ValueError(
+            f"{name} = {values[j]!r} at period = {periods[i]!r} s: the stroke {grid[i, j]:g} m "
+            f"gives a paddle excursion S0 / 2 that must be < tank.length = {case.tank.length:g} m"
+        )
+    return periods, name, values, grid
+
+
+# --------------------------------------------------------------------------- the vmapped run
+
+
+def _batch_params(case: Case, periods, strokes, dtype) -> WavemakerParams:
+    wm = case.wavemaker
+    n = len(periods)
+    return WavemakerParams(
+        stroke=jnp.asarray(strokes, dtype),
+        period=jnp.asarray(periods, dtype),
+        phase=jnp.full((n,), wm.phase, dtype),
+        ramp_periods=jnp.full((n,), wm.ramp_periods, dtype),
+    )
+
+
+def _force_rebuild(search):
+    """Jitted vmapped ``(positions (B, N, 2), template) -> lists``: each member's list rebuilt
+    from its own positions with the template's (shared, static) capacities."""
+
+    def rebuild(position, template):
+        # An infinitely distant reference position forces the rebuild; errors start clear.
+        stale = dataclasses.replace(
+            template,
+            reference_position=jnp.full_like(template.reference_position, jnp.inf),
+            error=dataclasses.replace(template.error, code=jnp.zeros_like(template.error.code)),
+        )
+        return search.update(position, stale)
+
+    return jax.jit(jax.vmap(rebuild, in_axes=(0, None)))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class _Program:
+    """A sweep's static set-up and its jitted, vmapped pieces (compiled per batch shape)."""
+
+    setup: Any
+    size: int  # records per chunk
+    fns: tuple  # chunk, init, refresh, observe, rebuild
+
+
+_PROGRAMS: dict = {}  # (case JSON, max_stroke, min_period) -> _Program; a few, newest last
+_MAX_PROGRAMS = 4
+
+
+def _program(case: Case, max_stroke: float, min_period: float) -> _Program:
+    """The (cached) program of a static set-up: repeated sweeps of one set-up, such as the
+    tasks a Dask worker runs one after the other, compile once per batch shape."""
+    key = (case.to_json(resolved=False), float(max_stroke), float(min_period))
+    prog = _PROGRAMS.pop(key, None)
+    if prog is None:
+        setup = prepare(case, max_stroke=max_stroke, min_period=min_period)
+        dtype, size = setup.dtype, _chunk_size(setup, None)
+        fns = (
+            jax.jit(jax.vmap(make_chunk(setup, size))),
+            jax.jit(jax.vmap(setup.init_fn)),
+            jax.jit(jax.vmap(setup.refresh_fn)),
+            jax.jit(jax.vmap(lambda s, p: setup.observe(s, p, jnp.zeros((), dtype)))),
+            _force_rebuild(setup.search),
+        )
+        prog = _Program(setup, size, fns)
+    _PROGRAMS[key] = prog
+    while len(_PROGRAMS) > _MAX_PROGRAMS:
+        _PROGRAMS.pop(next(iter(_PROGRAMS)))
+    return prog
+
+
+def _run_batch(
+    case: Case,
+    periods,
+    strokes,
+    *,
+    max_stroke: float,
+    min_period: float,
+    labels=None,
+    progress: bool = False,
+    devices=None,
+) -> dict:
+    """Run the members (periods[b], strokes[b]) as one vmapped program on the local devices.
+
+    Returns {"times", "records" {name: (B, T, ...)}, "facts"}; a blow-up ends the run early
+    (records up to the failure, ``facts['status'] = 'failed'`` and the reason).
+    """
+    prog = _program(case, max_stroke, min_period)
+    setup = prog.setup
+    dtype, search, spo = setup.dtype, setup.search, setup.steps_per_output
+    n_members = len(periods)
+    devices = list(jax.local_devices() if devices is None else devices)
+    n_dev = len(devices)
+    n_batch = math.ceil(n_members / n_dev) * n_dev
+    pad = n_batch - n_members
+    params = _batch_params(
+        case, list(periods) + [periods[-1]] * pad, list(strokes) + [strokes[-1]] * pad, dtype
+    )
+    labels = labels or [
+        f"period = {p:g} s, stroke = {s:g} m" for p, s in zip(periods, strokes, strict=True)
+    ]
+
+    if n_dev > 1:
+        mesh = jax.sharding.Mesh(np.asarray(devices), ("batch",))
+        sharding = jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("batch"))
+
+        def place(tree):
+            return jax.device_put(tree, sharding)
+    else:
+
+        def place(tree):
+            return jax.device_put(tree, devices[0])
+
+    size, chunk, init, refresh, observe, rebuild = prog.size, *prog.fns
+    wall0 = time.perf_counter()
+
+    params = place(params)
+    nbrs1 = search.allocate(jnp.asarray(setup.layout.position, dtype))
+    nbrs = place(jax.tree.map(lambda a: jnp.broadcast_to(a, (n_batch,) + a.shape), nbrs1))
+    state = place(init(nbrs, params))  # every leaf batch-sharded: one chunk compile
+    records = [jax.tree.map(lambda a: np.asarray(a)[:n_members, None], observe(state, params))]
+    done, n_realloc, compile_s = 0, 0, None
+    status, reason, failed = "complete", "", None
+    bar = _progress_bar(case.run.t_end, progress)
+    n = setup.layout.n_particles
+    try:
+        while done < setup.n_outputs:
+            t_chunk = time.perf_counter()
+            new_state, new_nbrs, obs = chunk(state, nbrs, params)
+            overflow = bool(np.any(np.asarray(did_overflow(new_nbrs))))
+            if compile_s is None:
+                compile_s = time.perf_counter() - t_chunk
+            if overflow:  # redo the chunk, every member on a bigger shared list
+                old = capacity(nbrs)
+                pos = np.asarray(state.position)[:n_members]
+                bases = [capacity(search.allocate(jnp.asarray(p))) for p in pos]
+                k = int(np.argmax(bases))
+                extra = max(0, math.ceil(1.5 * old) - bases[k])
+                template = search.allocate(jnp.asarray(pos[k]), extra_capacity=extra)
+                nbrs = place(rebuild(state.position, template))
+                state = place(refresh(state, nbrs))
+                n_realloc += 1
+                continue
+            obs = jax.tree.map(lambda a: np.asarray(a)[:n_members], obs)
+            keep = min(size, setup.n_outputs - done)
+            codes = np.asarray(new_state.status)[:n_members]
+            if np.any(codes != OK):
+                fail_steps = np.asarray(new_state.fail_step)[:n_members]
+                bad = np.flatnonzero(codes != OK)
+                failed = int(bad[np.argmin(fail_steps[bad])])
+                fail_step = int(fail_steps[failed])
+                keep = min(keep, max(0, fail_step // spo - done))
+                status = "failed"
+                reason = (
+                    f"sweep member {labels[failed]}: blow-up at t = {fail_step * setup.dt:.4f} s "
+                    f"(step {fail_step}): {STATUS_MESSAGES[int(codes[failed])]}"
+                )
+            records.append(jax.tree.map(lambda a, k=keep: a[:, :k], obs))
+            if failed is not None:
+                break
+            state, nbrs = new_state, new_nbrs
+            done += keep
+            elapsed = time.perf_counter() - t_chunk
+            if bar is not None:
+                bar.update(keep * case.run.output_dt)
+                rate = n * n_members * keep * spo / elapsed
+                bar.set_postfix_str(f"{n_members} members, {rate:.3g} particle-steps/s")
+    except KeyboardInterrupt:
+        status, reason = "interrupted", "interrupted by the user (KeyboardInterrupt)"
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - wall0
+    recs = {k: np.concatenate([r[k] for r in records], axis=1) for k in records[0]}
+    n_records = recs["paddle_x"].shape[1]
+    n_steps = (n_records - 1) * spo
+    facts = {
+        "complete": status == "complete",
+        "status": status,
+        "status_reason": reason,
+        "failed_member": -1 if failed is None else failed,
+        "n_members": n_members,
+        "n_particles": n,
+        "n_fluid": setup.layout.n_fluid,
+        "n_boundary": setup.layout.n_boundary,
+        "n_steps": n_steps,
+        "dt": setup.dt,
+        "steps_per_output": spo,
+        "wall_time_s": wall,
+        "compile_time_s": compile_s or 0.0,
+        "particle_steps_per_s": n * n_members * n_steps / max(wall - (compile_s or 0.0), 1e-9),
+        "neighbor_capacity": capacity(nbrs),
+        "neighbor_reallocations": n_realloc,
+        "n_devices": n_dev,
+        "n_escaped": int(np.sum(~np.asarray(state.active)[:n_members])),
+        "h_m": setup.const.h,
+        "c0_m_s": setup.const.c0,
+        **_versions(),
+    }
+    times = np.arange(n_records) * spo * setup.dt
+    return {"times": times, "records": recs, "facts": facts}
+
+
+def _sweep_task(case_json: str, periods, strokes, max_stroke, min_period, labels) -> dict:
+    """A Dask task: the local vmapped sweep of some members (NumPy results)."""
+    case = Case.from_dict(json.loads(case_json))
+    return _run_batch(
+        case,
+        periods,
+        strokes,
+        max_stroke=max_stroke,
+        min_period=min_period,
+        labels=labels,
+        progress=False,
+    )
+
+
+def _run_dask(
+    case, periods, strokes, *, max_stroke, min_period, labels, client, per_task, progress
+):
+    try:
+        import distributed
+    except ImportError as error:
+        raise ImportError(
+            f"scheduler = 'dask' needs dask.distributed, which is not installed: {_DASK_HINT}"
+        ) from error
+    if client is None:
+        try:
+            client = distributed.default_client()
+        except ValueError:
+            raise ValueError(
+                "client = None: scheduler = 'dask' needs a dask.distributed.Client "
+                "(pass client=..., or create one first)"
+            ) from None
+    n_members = len(periods)
+    n_workers = max(1, len(client.nthreads()))
+    if per_task is None:
+        per_task = math.ceil(n_members / n_workers)
+    case_json = case.to_json(resolved=False)
+    futures = []
+    starts = range(0, n_members, per_task)
+    for a in starts:
+        sl = slice(a, a + per_task)
+        futures.append(
+            client.submit(
+                _sweep_task,
+                case_json,
+                list(periods[sl]),
+                list(strokes[sl]),
+                max_stroke,
+                min_period,
+                list(labels[sl]),
+                pure=False,
+            )
+        )
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=n_members, unit="member", desc="sweep members")
+    sizes = {f.key: len(periods[a : a + per_task]) for f, a in zip(futures, starts, strict=True)}
+    try:
+        for future in distributed.as_completed(futures):
+            if future.status == "error":
+                future.result()  # re-raises the task's error here
+            if bar is not None:
+                bar.update(sizes[future.key])
+        parts = client.gather(futures)
+    except BaseException:
+        client.cancel(futures)
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    n_records = min(len(p["times"]) for p in parts)
+    records = {
+        k: np.concatenate([p["records"][k][:, :n_records] for p in parts])
+        for k in parts[0]["records"]
+    }
+    facts = dict(parts[0]["facts"])
+    failed = [(i, p) for i, p in enumerate(parts) if p["facts"]["status"] != "complete"]
+    if failed:
+        first = min(failed, key=lambda ip: len(ip[1]["times"]))
+        facts["status"] = first[1]["facts"]["status"]
+        facts["status_reason"] = first[1]["facts"]["status_reason"]
+        facts["complete"] = False
+        offset = sum(len(p["records"]["paddle_x"]) for p in parts[: first[0]])
+        facts["failed_member"] = offset + first[1]["facts"]["failed_member"]
+    for key in ("compile_time_s", "neighbor_capacity"):
+        facts[key] = max(p["facts"][key] for p in parts)
+    facts["neighbor_reallocations"] = sum(p["facts"]["neighbor_reallocations"] for p in parts)
+    facts["n_steps"] = (n_records - 1) * facts["steps_per_output"]
+    facts["n_members"] = n_members
+    facts["n_escaped"] = sum(p["facts"]["n_escaped"] for p in parts)
+    facts["n_tasks"] = len(parts)
+    facts["n_workers"] = n_workers
+    facts["members_per_task"] = per_task
+    return {"times": parts[0]["times"][:n_records], "records": records, "facts": facts}
+
+
+# --------------------------------------------------------------------------- the Dataset
+
+
+def _member_height(config: dict, times, eta, period: float, gauge_x: float) -> float:
+    config = copy.deepcopy(config)
+    config["wavemaker"]["period"] = period
+    t0, t1 = steady_window(config, gauge_x, float(times[-1]))
+    if t1 - t0 < 2.0 * period:
+        return float("nan")
+    sel = (times >= t0) & (times <= t1)
+    return float(2.0 * first_harmonic(times[sel], eta[sel], period)[0])
+
+
+def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> xr.Dataset:
+    n_p, n_s = len(periods), len(values)
+    times, recs, facts = run["times"], run["records"], run["facts"]
+    lead = ("period", name)
+    data_vars = {}
+    for var, (dims, units, long_name) in VARIABLES.items():
+        arr = np.asarray(recs[var], np.float64)
+        data_vars[var] = xr.Variable(
+            lead + dims,
+            arr.reshape((n_p, n_s) + arr.shape[1:]),
+            {"units": units, "long_name": long_name},
+        )
+    gauges = np.asarray(case.gauges.x, float)
+    eta = data_vars["eta"].values
+    config = case.to_dict()
+    heights = np.full((n_p, n_s, len(gauges)), np.nan)
+    for i, p in enumerate(periods):
+        for j in range(n_s):
+            for g, gx in enumerate(gauges):
+                heights[i, j, g] = _member_height(config, times, eta[i, j, :, g], p, gx)
+    data_vars["wave_height"] = xr.Variable(
+        lead + ("gauge",),
+        heights,
+        {
+            "units": "m",
+            "long_name": "first-harmonic wave height in the steady, unreflected window "
+            "(NaN where the window holds fewer than 2 periods)",
+        },
+    )
+    probes = np.asarray(case.probes.points, float).reshape(-1, 2)
+    coords = {
+        "period": ("period", np.asarray(periods), {"units": "s", "long_name": "wave period"}),
+        "time": ("time", times, {"units": "s", "long_name": "simulated time"}),
+        "gauge_x": (
+            "gauge",
+            gauges,
+            {"units": "m", "long_name": "gauge position from the paddle's rest position"},
+        ),
+        "probe_x": (
+            "probe",
+            probes[:, 0],
+            {"units": "m", "long_name": "probe x from the paddle's rest position"},
+        ),
+        "probe_z": (
+            "probe",
+            probes[:, 1],
+            {"units": "m", "long_name": "probe z above still-water level"},
+        ),
+    }
+    if name == "height":
+        coords["height"] = (
+            "height",
+            np.asarray(values),
+            {"units": "m", "long_name": "target wave height (linear Biesel theory)"},
+        )
+        data_vars["stroke"] = xr.Variable(
+            ("period", "height"),
+            grid,
+            {"units": "m", "long_name": "full piston stroke for the target height (Biesel)"},
+        )
+    else:
+        coords["stroke"] = (
+            "stroke",
+            np.asarray(values),
+            {"units": "m", "long_name": "full piston stroke"},
+        )
+    attrs = {
+        "title": f"sphjax wave-flume sweep: {case.name}",
+        "configuration": case.to_json(),
+        **{k: _attr(v) for k, v in facts.items()},
+        "max_stroke_m": max_stroke,
+        "min_period_s": min_period,
+        "Conventions": "CF-1.8",
+    }
+    return xr.Dataset(data_vars, coords, attrs)
+
+
+# --------------------------------------------------------------------------- the API
+
+
+def sweep(
+    case: Case | str | os.PathLike,
+    *,
+    period=None,
+    stroke=None,
+    height=None,
+    progress: bool | None = None,
+    scheduler: str | None = None,
+    client: Any = None,
+    members_per_task: int | None = None,
+    devices=None,
+) -> xr.Dataset:
+    """Run a grid of wavemaker settings of ``case`` as one vmapped program.
+
+    period: periods [s] (default: the case's); stroke: full strokes [m], or height: target
+    wave heights [m] (converted per period with the inverse Biesel transfer function
+    ``piston_stroke``); give at most one of stroke/height (default: the case's stroke). A
+    single number is a one-element list. progress: show a progress bar (default
+    ``run.progress``). scheduler: None/"local" (this process; the batch is sharded over the
+    local devices, or over ``devices``) or "dask" (tasks of ``members_per_task`` members,
+    default ceil(members / workers), on the ``client``'s workers; implied by ``client``).
+
+    Every member shares one static set-up, sized for the largest stroke and the shortest
+    period of the sweep, so its records equal a separate run prepared with
+    ``prepare(case, max_stroke=..., min_period=...)`` of the same values.
+
+    Returns an ``xarray.Dataset`` with dims (period, stroke | height, time, gauge | probe):
+    ``eta``, ``u``, ``w``, ``p``, ``kinetic_energy``, ``potential_energy``, ``paddle_x`` (as
+    ``sphjax.run``), ``wave_height(period, stroke|height, gauge)`` [m] (first-harmonic height in
+    each member's ``steady_window``, NaN where it holds < 2 periods) and, for a height sweep,
+    ``stroke(period, height)`` [m]. A blow-up of any member raises ``SimulationError`` naming
+    the member (its ``result``: the Dataset up to the failure); Ctrl-C returns the records so
+    far, marked incomplete, with a warning (local scheduler).
+    """
+    case = _as_case(case)
+    if client is not None and scheduler is None:
+        scheduler = "dask"
+    if scheduler not in (None, "local", "dask"):
+        raise ValueError(f"scheduler = {scheduler!r}: must be None, 'local' or 'dask'")
+    if members_per_task is not None and (
+        not isinstance(members_per_task, numbers.Integral)
+        or isinstance(members_per_task, bool)
+        or members_per_task < 1
+    ):
+        raise ValueError(f"members_per_task = {members_per_task!r}: must be an integer >= 1")
+    periods, name, values, grid = _members(case, period, stroke, height)
+    max_stroke, min_period = float(grid.max()), min(periods)
+    flat_p = [p for p in periods for _ in values]
+    flat_s = [float(s) for s in grid.ravel()]
+    labels = [
+        f"period = {p:g} s, {name} = {v:g} m"
+        + (f" (stroke = {grid[i, j]:g} m)" if name == "height" else "")
+        for i, p in enumerate(periods)
+        for j, v in enumerate(values)
+    ]
+    progress = case.run.progress if progress is None else progress
+    wall0 = time.perf_counter()
+    if scheduler == "dask":
+        run = _run_dask(
+            case,
+            flat_p,
+            flat_s,
+            max_stroke=max_stroke,
+            min_period=min_period,
+            labels=labels,
+            client=client,
+            per_task=members_per_task,
+            progress=progress,
+        )
+    else:
+        run = _run_batch(
+            case,
+            flat_p,
+            flat_s,
+            max_stroke=max_stroke,
+            min_period=min_period,
+            labels=labels,
+            progress=progress,
+            devices=devices,
+        )
+    run["facts"]["wall_time_s"] = time.perf_counter() - wall0
+    run["facts"]["scheduler"] = scheduler or "local"
+    ds = _dataset(case, periods, name, values, grid, run, max_stroke, min_period)
+    facts = run["facts"]
+    if facts["status"] == "failed":
+        raise SimulationError(facts["status_reason"], ds)
+    if facts["status"] == "interrupted":
+        warnings.warn(
+            f"sweep interrupted at t = {float(ds.time[-1]):.3f} s: returning the records so far",
+            stacklevel=2,
+        )
+    return ds

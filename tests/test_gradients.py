@@ -1,0 +1,119 @@
+"""Gradients through the rollout: against finite differences, forward vs reverse, linear theory,
+no recompilation, and calibration recovering a planted stroke.
+
+Small float64 flume: 2 m long, 0.2 m deep, dp = 0.02 m (1296 particles), T = 1 s,
+S0 = 0.03 m (H/dp ~ 1.4), 3 s (6300 steps), gauge at 1 m, window 2-3 s. Artificial viscosity
+0.1: at alpha = 0.01 the particle-level dynamics of this coarse flume is chaotic (tangents grow
+~e^{7 t/s}), so exact derivatives of a long rollout stop describing the macroscopic response; see
+the README's section on gradients.
+"""
+
+import jax
+import numpy as np
+import pytest
+
+import sphjax
+from sphjax._calibrate import make_height_fn, window_weights
+from sphjax._rollout import check_health, make_rollout
+
+STROKE, GAUGE, WINDOW = 0.03, 1.0, (2.0, 3.0)
+
+
+def small_case(**solver):
+    return sphjax.Case.from_dict(
+        {
+            "tank": {"length": 2.0, "depth": 0.2, "dp": 0.02},
+            "wavemaker": {"period": 1.0, "stroke": STROKE, "ramp_periods": 1.0},
+            "gauges": {"x": [0.6, GAUGE]},
+            "run": {"t_end": 3.0, "output_dt": 0.02, "progress": False},
+            "solver": {"dtype": "float64", "artificial_viscosity": 0.1, **solver},
+        }
+    )
+
+
+@pytest.fixture(scope="module")
+def rollout():
+    return make_rollout(small_case())
+
+
+@pytest.fixture(scope="module")
+def height(rollout):
+    fn = make_height_fn(rollout, GAUGE)
+    weights = window_weights(rollout.times, WINDOW)
+
+    def h(stroke, period=1.0):
+        value, health = fn(rollout.with_params(stroke=stroke, period=period), weights)
+        check_health(rollout, health)
+        return value
+
+    return h
+
+
+def _h_of(rollout, stroke, period):
+    fn = make_height_fn(rollout, GAUGE)
+    weights = window_weights(rollout.times, WINDOW)
+    return fn(rollout.with_params(stroke=stroke, period=period), weights)[0]
+
+
+@pytest.fixture(scope="module")
+def derivatives(rollout):
+    f = jax.jit(lambda s, t: _h_of(rollout, s, t))
+    h0 = float(f(STROKE, 1.0))
+    rev_s, rev_t = (float(g) for g in jax.grad(lambda s, t: f(s, t), argnums=(0, 1))(STROKE, 1.0))
+    _, fwd_s = jax.jvp(lambda s: f(s, 1.0), (STROKE,), (1.0,))
+    eps_s, eps_t = 3e-4, 1e-3
+    fd_s = (float(f(STROKE + eps_s, 1.0)) - float(f(STROKE - eps_s, 1.0))) / (2 * eps_s)
+    fd_t = (float(f(STROKE, 1.0 + eps_t)) - float(f(STROKE, 1.0 - eps_t))) / (2 * eps_t)
+    return dict(h0=h0, rev_s=rev_s, rev_t=rev_t, fwd_s=float(fwd_s), fd_s=fd_s, fd_t=fd_t)
+
+
+def test_gradient_wrt_stroke_matches_finite_differences(derivatives):
+    d = derivatives
+    assert d["rev_s"] == pytest.approx(d["fd_s"], rel=0.05)
+
+
+def test_gradient_wrt_period_matches_finite_differences(derivatives):
+    d = derivatives
+    assert d["rev_t"] == pytest.approx(d["fd_t"], rel=0.05, abs=0.05 * abs(d["fd_s"]) * STROKE)
+
+
+def test_forward_and_reverse_mode_agree(derivatives):
+    assert derivatives["fwd_s"] == pytest.approx(derivatives["rev_s"], rel=1e-6)
+
+
+def test_linear_regime_height_proportional_to_stroke(derivatives):
+    # Biesel: H = S0 * f(kd), so dH/dS0 = H / S0 in the linear regime.
+    d = derivatives
+    assert d["rev_s"] == pytest.approx(d["h0"] / STROKE, rel=0.15)
+
+
+def test_changing_parameters_does_not_recompile(rollout):
+    p = rollout.with_params(stroke=0.02, period=1.1)
+    rollout(p)
+    n = rollout.fn._cache_size()
+    for stroke, period, phase in [(0.025, 0.9, 0.0), (0.01, 1.2, 0.5)]:
+        params = rollout.with_params(stroke=stroke, period=period, phase=phase)
+        jax.block_until_ready(rollout(params))
+    assert rollout.fn._cache_size() == n == 1
+
+
+def test_overflow_in_a_differentiated_rollout_is_an_error():
+    ro = make_rollout(small_case(neighbor_capacity=0.6))
+    with pytest.raises(sphjax.NeighborOverflowError, match="solver.neighbor_capacity"):
+        obs, health = ro(ro.params)
+        check_health(ro, health)
+
+
+def test_calibration_recovers_a_planted_stroke(rollout, height):
+    planted = 0.024
+    target = float(height(planted))
+    result = sphjax.calibrate(
+        small_case(), target_height=target, gauge_x=GAUGE, stroke0=0.036, window=WINDOW, rtol=0.003
+    )
+    assert result.converged
+    assert result.iterations <= 10
+    assert result.stroke == pytest.approx(planted, rel=0.02)
+    assert result.height == pytest.approx(target, rel=0.005)
+    hist = result.history
+    assert hist.stroke.attrs["units"] == "m" and hist.sizes["iteration"] == result.iterations
+    np.testing.assert_allclose(hist.stroke.values[0], 0.036)
