@@ -21,6 +21,7 @@ from ._kernels import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel
 from ._output import configuration, write_netcdf
 from ._rollout import NeighborOverflowError, Rollout, make_rollout
 from ._simulate import SimulationError
+from ._sweep import sweep
 from ._theory import (
     biesel_flap,
     biesel_piston,
@@ -73,6 +74,7 @@ __all__ = [
     "piston_stroke",
     "run",
     "steady_window",
+    "sweep",
     "wave_height",
     "wavelength",
     "wavenumber",

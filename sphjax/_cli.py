@@ -1,4 +1,4 @@
-"""The ``sphjax`` command line: ``sphjax run|calibrate CASE.toml ... [--set section.key=value]``.
+"""The ``sphjax`` command line: ``sphjax run|calibrate|sweep CASE.toml ... [--set k=v]``.
 
 Subcommands are small functions registered in :data:`COMMANDS` with :func:`command`; each gets
 its argparse sub-parser through ``configure`` and returns an exit code. Exit codes: 0 success,
@@ -227,6 +227,64 @@ def _calibrate(args: argparse.Namespace) -> int:
         f"{result.iterations} runs)"
     )
     return EXIT_OK if result.converged else EXIT_FAILED
+
+
+# --------------------------------------------------------------------------- sweep
+
+
+def _float_list(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected comma-separated numbers, e.g. 1.0,1.5,2.0"
+        ) from None
+
+
+def _configure_sweep(parser: argparse.ArgumentParser) -> None:
+    _add_case_arguments(parser)
+    parser.add_argument("--period", type=_float_list, metavar="T1,T2,...", help="periods [s]")
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--stroke", type=_float_list, metavar="S1,S2,...", help="strokes [m]")
+    group.add_argument("--height", type=_float_list, metavar="H1,H2,...", help="heights [m]")
+    parser.add_argument(
+        "--out", required=True, type=Path, metavar="SWEEP.nc", help="NetCDF for the sweep"
+    )
+    parser.add_argument(
+        "--no-progress", dest="progress", action="store_false", default=None, help="no progress bar"
+    )
+
+
+@command(
+    "sweep",
+    "run a vmapped sweep over wave periods and strokes (or heights) in one program",
+    _configure_sweep,
+)
+def _sweep(args: argparse.Namespace) -> int:
+    from ._output import write_netcdf
+    from ._simulate import SimulationError
+    from ._sweep import sweep
+
+    case = _load(args)
+    _check_output_path(args.out, "--out")
+    try:
+        ds = sweep(
+            case, period=args.period, stroke=args.stroke, height=args.height, progress=args.progress
+        )
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    except SimulationError as error:
+        _error(f"sweep failed: {error}")
+        if error.result is not None:
+            write_netcdf(error.result, args.out)
+            _note(f"partial records written to {args.out}")
+        return EXIT_FAILED
+    write_netcdf(ds, args.out)
+    print(
+        f"{PROG}: sweep of {ds.sizes['period'] * ds.sizes[ds['eta'].dims[1]]} members, "
+        f"wall time {ds.attrs['wall_time_s']:.1f} s -> {args.out}"
+    )
+    return EXIT_OK
 
 
 # --------------------------------------------------------------------------- entry point

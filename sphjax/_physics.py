@@ -60,20 +60,44 @@ def sound_speed(density, const: SPHConstants):
 
 
 class _Pairs:
-    """Gathered neighbour quantities of a dense list (shared by rates and the Shepard filter)."""
+    """Neighbour quantities of a dense list, gathered in one pass.
 
-    def __init__(self, position, idx, active, is_fluid, support):
+    The per-particle columns a pair term needs are packed into one (N, F) array and gathered
+    once as (N, K, F): one row gather instead of one per field (a large win on CPU and GPU).
+    ``col(name)`` gives the neighbours' column (N, K), ``own(name)`` the particle's (N, 1).
+    """
+
+    def __init__(self, position, idx, active, is_fluid, support, **fields):
         n = position.shape[0]
+        names = ["x", "z", "active", "fluid", *fields]
+        cols = [
+            position[:, 0],
+            position[:, 1],
+            active.astype(position.dtype),
+            is_fluid.astype(position.dtype),
+            *fields.values(),
+        ]
+        self._index = {name: i for i, name in enumerate(names)}
+        self._own = jnp.stack(cols, axis=1)
         valid = idx < n
         j = jnp.where(valid, idx, 0)
-        r_ab = position[:, None, :] - position[j]
+        self._nb = self._own[j]  # (N, K, F)
+        r_ab = position[:, None, :] - self._nb[..., 0:2]
         r2 = jnp.sum(r_ab * r_ab, axis=-1)
-        valid = valid & active[:, None] & active[j] & (r2 < support**2)
+        nb_active = self.col("active") > 0.5
+        self.nb_fluid = self.col("fluid") > 0.5
+        valid = valid & active[:, None] & nb_active & (r2 < support**2)
         # Boundary particles interact with fluid only (dynamic boundary condition).
-        valid = valid & (is_fluid[:, None] | is_fluid[j])
-        self.j, self.valid, self.r_ab = j, valid, r_ab
+        valid = valid & (is_fluid[:, None] | self.nb_fluid)
+        self.valid, self.r_ab = valid, r_ab
         self.r2 = jnp.where(valid, r2, support**2)
         self.r = jnp.sqrt(self.r2)
+
+    def col(self, name):
+        return self._nb[..., self._index[name]]
+
+    def own(self, name):
+        return self._own[:, self._index[name]][:, None]
 
 
 def compute_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z=None):
@@ -85,12 +109,24 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     acceleration and drift.
     """
     is_fluid = jnp.asarray(is_fluid)
-    pairs = _Pairs(position, idx, active, is_fluid, const.support)
-    j, valid, r_ab, r2 = pairs.j, pairs.valid, pairs.r_ab, pairs.r2
+    p = pressure(density, const)
+    fields = {
+        "u": velocity[:, 0],
+        "w": velocity[:, 1],
+        "rho": density,
+        "m": mass,
+        "p_rho2": p / density**2,
+    }
+    if const.alpha > 0.0:
+        fields["c"] = sound_speed(density, const)
+    if const.delta > 0.0 and hydro_z is not None:
+        fields["rho_h"] = hydro_z(position[:, 1])
+    pairs = _Pairs(position, idx, active, is_fluid, const.support, **fields)
+    valid, r_ab, r2 = pairs.valid, pairs.r_ab, pairs.r2
     f = jnp.where(valid, const.kernel.grad_factor(pairs.r, const.h), 0.0)  # (dW/dr)/r
-    m_b = mass[j]
-    rho_a, rho_b = density[:, None], density[j]
-    v_ab = velocity[:, None, :] - velocity[j]
+    m_b = pairs.col("m")
+    rho_a, rho_b = density[:, None], pairs.col("rho")
+    v_ab = velocity[:, None, :] - jnp.stack([pairs.col("u"), pairs.col("w")], axis=-1)
     vr = jnp.sum(v_ab * r_ab, axis=-1)
     rdotgrad = r2 * f  # r_ab . grad_a W_ab
 
@@ -99,11 +135,10 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     # Density diffusion (delta-SPH) between fluid particles, with the hydrostatic part of the
     # density difference removed (Fourtakas et al. 2019) so that it does not drive the rest state.
     if const.delta > 0.0:
-        fluid_pair = is_fluid[:, None] & is_fluid[j]
+        fluid_pair = is_fluid[:, None] & pairs.nb_fluid
         drho = rho_b - rho_a
         if hydro_z is not None:
-            rho_h = hydro_z(position[:, 1])
-            drho = drho - (rho_h[j] - rho_h[:, None])
+            drho = drho - (pairs.col("rho_h") - pairs.own("rho_h"))
         # Laplacian form: 2 (rho_b - rho_a) (r_ba . grad_a W) / (r^2 + eta^2), positive when
         # rho_b > rho_a (physics.md writes r_ab with the opposite sign convention).
         psi = jnp.where(fluid_pair, 2.0 * drho * (-rdotgrad) / (r2 + const.eta2), 0.0)
@@ -112,12 +147,9 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
         )
 
     # Momentum: pressure and Monaghan artificial viscosity.
-    p = pressure(density, const)
-    p_over_rho2 = p / density**2
-    coef = p_over_rho2[:, None] + p_over_rho2[j]
+    coef = pairs.own("p_rho2") + pairs.col("p_rho2")
     if const.alpha > 0.0:
-        c = sound_speed(density, const)
-        c_ab = 0.5 * (c[:, None] + c[j])
+        c_ab = 0.5 * (pairs.own("c") + pairs.col("c"))
         rho_ab = 0.5 * (rho_a + rho_b)
         mu = const.h * vr / (r2 + const.eta2)
         coef = coef + jnp.where(vr < 0.0, -const.alpha * c_ab * mu / rho_ab, 0.0)
@@ -125,13 +157,13 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     if const.nu > 0.0:  # laminar viscosity (Lo & Shao 2002)
         lam = m_b * 4.0 * const.nu * rdotgrad / ((rho_a + rho_b) * (r2 + const.eta2))
         acc = acc + jnp.sum(lam[..., None] * v_ab, axis=1)
-    moving = jnp.asarray(is_fluid) & active
+    moving = is_fluid & active
     gravity = jnp.array([0.0, -const.gravity], acc.dtype)
     acc = jnp.where(moving[:, None], acc + gravity, 0.0)
 
     drift = jnp.zeros_like(velocity)
     if const.xsph > 0.0:
-        fluid_pair = is_fluid[:, None] & is_fluid[j]
+        fluid_pair = is_fluid[:, None] & pairs.nb_fluid
         w = jnp.where(valid & fluid_pair, const.kernel.w(pairs.r, const.h), 0.0)
         drift = -const.xsph * jnp.sum((m_b * w / (0.5 * (rho_a + rho_b)))[..., None] * v_ab, 1)
         drift = jnp.where(moving[:, None], drift, 0.0)
@@ -144,12 +176,11 @@ def shepard_filter(position, density, idx, active, mass, is_fluid, const):
     rho_a = sum_b m_b W_ab / sum_b (m_b / rho_b) W_ab, self-contribution included.
     """
     is_fluid = jnp.asarray(is_fluid)
-    pairs = _Pairs(position, idx, active, is_fluid, const.support)
+    pairs = _Pairs(position, idx, active, is_fluid, const.support, m=mass, vol=mass / density)
     w = jnp.where(pairs.valid, const.kernel.w(pairs.r, const.h), 0.0)
     w0 = const.kernel.w(jnp.zeros((), position.dtype), const.h)
-    m_b = mass[pairs.j]
-    num = jnp.sum(m_b * w, axis=1) + mass * w0
-    den = jnp.sum(m_b / density[pairs.j] * w, axis=1) + mass / density * w0
+    num = jnp.sum(pairs.col("m") * w, axis=1) + mass * w0
+    den = jnp.sum(pairs.col("vol") * w, axis=1) + mass / density * w0
     filtered = num / den
     return jnp.where(jnp.asarray(is_fluid) & active, filtered, density)
 

@@ -275,9 +275,11 @@ def _run_batch(
             done += keep
             elapsed = time.perf_counter() - t_chunk
             if bar is not None:
-                bar.update(keep * case.run.output_dt)
+                bar.update(min(keep * case.run.output_dt, bar.total - bar.n))
                 rate = n * n_members * keep * spo / elapsed
-                bar.set_postfix_str(f"{n_members} members, {rate:.3g} particle-steps/s")
+                bar.set_postfix_str(
+                    f"{n_members} member{'s' * (n_members > 1)}, {rate:.3g} particle-steps/s"
+                )
     except KeyboardInterrupt:
         status, reason = "interrupted", "interrupted by the user (KeyboardInterrupt)"
     finally:
@@ -525,6 +527,8 @@ def sweep(
     ``run.progress``). scheduler: None/"local" (this process; the batch is sharded over the
     local devices, or over ``devices``) or "dask" (tasks of ``members_per_task`` members,
     default ceil(members / workers), on the ``client``'s workers; implied by ``client``).
+    devices: the local JAX devices to shard the batch over (default ``jax.local_devices()``;
+    local scheduler only).
 
     Every member shares one static set-up, sized for the largest stroke and the shortest
     period of the sweep, so its records equal a separate run prepared with
@@ -549,6 +553,15 @@ def sweep(
         or members_per_task < 1
     ):
         raise ValueError(f"members_per_task = {members_per_task!r}: must be an integer >= 1")
+    if devices is not None:
+        devices = list(devices)
+        if not devices:
+            raise ValueError("devices = []: expected a non-empty list of local JAX devices")
+        if scheduler == "dask":
+            raise ValueError(
+                "devices given with scheduler = 'dask': each Dask task uses its worker's "
+                "local devices; leave devices = None"
+            )
     periods, name, values, grid = _members(case, period, stroke, height)
     max_stroke, min_period = float(grid.max()), min(periods)
     flat_p = [p for p in periods for _ in values]

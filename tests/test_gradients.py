@@ -1,8 +1,8 @@
 """Gradients through the rollout: against finite differences, forward vs reverse, linear theory,
 no recompilation, and calibration recovering a planted stroke.
 
-Small float64 flume: 2 m long, 0.2 m deep, dp = 0.02 m (1296 particles), T = 1 s,
-S0 = 0.03 m (H/dp ~ 1.4), 3 s (6300 steps), gauge at 1 m, window 2-3 s. Artificial viscosity
+Small float64 flume: 1.5 m long, 0.2 m deep, dp = 0.025 m (about 800 particles), T = 0.8 s,
+S0 = 0.03 m, 2 s (about 3500 steps), gauge at 0.6 m, window 1.2-2.0 s. Artificial viscosity
 0.1: at alpha = 0.01 the particle-level dynamics of this coarse flume is chaotic (tangents grow
 ~e^{7 t/s}), so exact derivatives of a long rollout stop describing the macroscopic response; see
 the README's section on gradients.
@@ -16,16 +16,16 @@ import sphjax
 from sphjax._calibrate import make_height_fn, window_weights
 from sphjax._rollout import check_health, make_rollout
 
-STROKE, GAUGE, WINDOW = 0.03, 1.0, (2.0, 3.0)
+STROKE, PERIOD, GAUGE, WINDOW = 0.03, 0.8, 0.6, (1.2, 2.0)
 
 
 def small_case(**solver):
     return sphjax.Case.from_dict(
         {
-            "tank": {"length": 2.0, "depth": 0.2, "dp": 0.02},
-            "wavemaker": {"period": 1.0, "stroke": STROKE, "ramp_periods": 1.0},
-            "gauges": {"x": [0.6, GAUGE]},
-            "run": {"t_end": 3.0, "output_dt": 0.02, "progress": False},
+            "tank": {"length": 1.5, "depth": 0.2, "dp": 0.025},
+            "wavemaker": {"period": PERIOD, "stroke": STROKE, "ramp_periods": 1.0},
+            "gauges": {"x": [0.3, GAUGE]},
+            "run": {"t_end": 2.0, "output_dt": 0.02, "progress": False},
             "solver": {"dtype": "float64", "artificial_viscosity": 0.1, **solver},
         }
     )
@@ -41,7 +41,7 @@ def height(rollout):
     fn = make_height_fn(rollout, GAUGE)
     weights = window_weights(rollout.times, WINDOW)
 
-    def h(stroke, period=1.0):
+    def h(stroke, period=PERIOD):
         value, health = fn(rollout.with_params(stroke=stroke, period=period), weights)
         check_health(rollout, health)
         return value
@@ -58,12 +58,14 @@ def _h_of(rollout, stroke, period):
 @pytest.fixture(scope="module")
 def derivatives(rollout):
     f = jax.jit(lambda s, t: _h_of(rollout, s, t))
-    h0 = float(f(STROKE, 1.0))
-    rev_s, rev_t = (float(g) for g in jax.grad(lambda s, t: f(s, t), argnums=(0, 1))(STROKE, 1.0))
-    _, fwd_s = jax.jvp(lambda s: f(s, 1.0), (STROKE,), (1.0,))
+    h0 = float(f(STROKE, PERIOD))
+    rev_s, rev_t = (
+        float(g) for g in jax.grad(lambda s, t: f(s, t), argnums=(0, 1))(STROKE, PERIOD)
+    )
+    _, fwd_s = jax.jvp(lambda s: f(s, PERIOD), (STROKE,), (1.0,))
     eps_s, eps_t = 3e-4, 1e-3
-    fd_s = (float(f(STROKE + eps_s, 1.0)) - float(f(STROKE - eps_s, 1.0))) / (2 * eps_s)
-    fd_t = (float(f(STROKE, 1.0 + eps_t)) - float(f(STROKE, 1.0 - eps_t))) / (2 * eps_t)
+    fd_s = (float(f(STROKE + eps_s, PERIOD)) - float(f(STROKE - eps_s, PERIOD))) / (2 * eps_s)
+    fd_t = (float(f(STROKE, PERIOD + eps_t)) - float(f(STROKE, PERIOD - eps_t))) / (2 * eps_t)
     return dict(h0=h0, rev_s=rev_s, rev_t=rev_t, fwd_s=float(fwd_s), fd_s=fd_s, fd_t=fd_t)
 
 
@@ -104,11 +106,20 @@ def test_overflow_in_a_differentiated_rollout_is_an_error():
         check_health(ro, health)
 
 
+@pytest.mark.slow
 def test_calibration_recovers_a_planted_stroke(rollout, height):
     planted = 0.024
     target = float(height(planted))
+    # Same static set-up as the fixture's rollout (max_stroke = 2 S0): the planted stroke is
+    # then exactly representable.
     result = sphjax.calibrate(
-        small_case(), target_height=target, gauge_x=GAUGE, stroke0=0.036, window=WINDOW, rtol=0.003
+        small_case(),
+        target_height=target,
+        gauge_x=GAUGE,
+        stroke0=0.036,
+        window=WINDOW,
+        rtol=0.002,
+        max_stroke=2 * STROKE,
     )
     assert result.converged
     assert result.iterations <= 10
@@ -117,3 +128,45 @@ def test_calibration_recovers_a_planted_stroke(rollout, height):
     hist = result.history
     assert hist.stroke.attrs["units"] == "m" and hist.sizes["iteration"] == result.iterations
     np.testing.assert_allclose(hist.stroke.values[0], 0.036)
+
+
+def tiny_case():
+    """~230 particles, float32: cheap enough to calibrate inside the default suite."""
+    return sphjax.Case.from_dict(
+        {
+            "tank": {"length": 1.0, "depth": 0.2, "dp": 0.04},
+            "wavemaker": {"period": PERIOD, "stroke": 0.04, "ramp_periods": 1.0},
+            "gauges": {"x": [0.5]},
+            "run": {"t_end": 1.6, "output_dt": 0.02, "progress": False},
+            "solver": {"artificial_viscosity": 0.1},
+        }
+    )
+
+
+def test_calibration_on_a_tiny_flume_recovers_a_planted_stroke():
+    case = tiny_case()
+    window = (0.8, 1.6)
+    ro = make_rollout(case, max_stroke=0.08)
+    planted = 0.03
+    height, health = make_height_fn(ro, 0.5)(
+        ro.with_params(stroke=planted), window_weights(ro.times, window)
+    )
+    check_health(ro, health)
+    result = sphjax.calibrate(
+        case, target_height=float(height), gauge_x=0.5, window=window, rtol=0.002, max_stroke=0.08
+    )
+    assert result.converged and result.iterations <= 10
+    assert result.stroke == pytest.approx(planted, rel=0.02)
+    # Two targets at once (one per period), one vmapped program, reverse mode.
+    both = sphjax.calibrate(
+        case,
+        target_height=[float(height), float(height)],
+        period=[PERIOD, PERIOD],
+        gauge_x=0.5,
+        window=window,
+        rtol=0.002,
+        max_stroke=0.08,
+        mode="reverse",
+    )
+    np.testing.assert_allclose(both.stroke, planted, rtol=0.02)
+    assert both.history.sizes["member"] == 2
