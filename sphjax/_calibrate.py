@@ -125,9 +125,7 @@ def calibrate(
     targets = np.atleast_1d(np.asarray(target_height, float))
     if np.any(~np.isfinite(targets)) or np.any(targets <= 0):
         raise ValueError(f"target_height = {target_height!r}: must be positive wave heights [m]")
-    periods = np.atleast_1d(
-        np.asarray(case.wavemaker.period if period is None else period, float)
-    )
+    periods = np.atleast_1d(np.asarray(case.wavemaker.period if period is None else period, float))
     if periods.size == 1 and targets.size > 1:
         periods = np.full(targets.size, periods[0])
     if periods.shape != targets.shape:

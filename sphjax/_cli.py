@@ -170,6 +170,15 @@ def _run(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------- calibrate
 
 
+def _float_list(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected comma-separated numbers, e.g. 1.0,1.5,2.0"
+        ) from None
+
+
 def _configure_calibrate(parser: argparse.ArgumentParser) -> None:
     _add_case_arguments(parser)
     parser.add_argument(
@@ -184,6 +193,20 @@ def _configure_calibrate(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--mode", choices=("forward", "reverse"), default="forward", help="differentiation mode"
     )
+    parser.add_argument(
+        "--window",
+        type=_float_list,
+        metavar="T0,T1",
+        help="measurement window [s] (default: the gauge's steady window)",
+    )
+
+
+def _window(values):
+    if values is None:
+        return None
+    if len(values) != 2 or values[0] >= values[1]:
+        raise UsageError(f"--window {values}: expected T0,T1 with T0 < T1 [s]")
+    return tuple(values)
 
 
 @command(
@@ -206,6 +229,7 @@ def _calibrate(args: argparse.Namespace) -> int:
             rtol=args.rtol,
             max_iter=args.max_iter,
             mode=args.mode,
+            window=_window(args.window),
             verbose=True,
         )
     except ValueError as error:
@@ -230,15 +254,6 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------- sweep
-
-
-def _float_list(text: str) -> list[float]:
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: expected comma-separated numbers, e.g. 1.0,1.5,2.0"
-        ) from None
 
 
 def _configure_sweep(parser: argparse.ArgumentParser) -> None:

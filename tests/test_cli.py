@@ -8,8 +8,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
+import sphjax
 import sphjax._api
 from sphjax._cli import main
 from sphjax._simulate import SimulationError
@@ -100,3 +102,28 @@ def test_python_m_sphjax_help():
     )
     assert proc.returncode == 0, proc.stderr
     assert "run" in proc.stdout
+
+
+def test_cli_calibrate_and_sweep_on_a_tiny_flume(tmp_path, capsys):
+    """`sphjax sweep` measures a height; `sphjax calibrate` then recovers the stroke behind it."""
+    case = "experiments/tiny_flume.toml"
+    sweep_nc = tmp_path / "sweep.nc"
+    assert main(["sweep", case, "--period", "0.8", "--stroke", "0.03", "--out", sweep_nc]) == 0
+    sw = xr.open_dataset(sweep_nc, engine="h5netcdf")
+    assert sw.eta.dims == ("period", "stroke", "time", "gauge")
+    assert sw.eta.attrs["units"] == "m"
+    eta = sw.eta.isel(period=0, stroke=0, gauge=0)
+    t = sw.time.values
+    sel = (t >= 0.8) & (t <= 1.6)
+    target = 2 * float(sphjax.first_harmonic(t[sel], eta.values[sel], 0.8)[0])
+    out = tmp_path / "cal.nc"
+    argv = ["calibrate", case, "--target-height", f"{target:.8f}", "--gauge-x", "0.5"]
+    argv += ["--window", "0.8,1.6", "--rtol", "0.002", "--out", out]
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "calibrated stroke" in printed
+    hist = xr.open_dataset(out, engine="h5netcdf")
+    # The calibration's rollout sizes its paddle room differently from the sweep (3x stroke0),
+    # so the recovered stroke agrees to the 2 % the issue asks for, not to round-off.
+    assert hist.attrs["calibrated_stroke_m"] == pytest.approx(0.03, rel=0.02)
+    assert hist.attrs["converged"] == 1

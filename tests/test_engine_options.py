@@ -1,0 +1,97 @@
+"""Geometry with a beach, solver options (cubic kernel, Shepard filter, XSPH, laminar
+viscosity), particle snapshots, and blow-up reporting."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import sphjax
+from sphjax._geometry import FLUID, PADDLE, WALL, bed_elevation, build_layout
+from sphjax._simulate import prepare, simulate
+
+
+def _case(**sections):
+    base = {
+        "tank": {"length": 0.6, "depth": 0.2, "dp": 0.02},
+        "gauges": {"x": [0.3]},
+        "probes": {"points": [[0.3, -0.16]]},
+        "run": {"t_end": 0.6, "output_dt": 0.05, "progress": False},
+    }
+    for key, value in sections.items():
+        base[key] = {**base.get(key, {}), **value}
+    return sphjax.Case.from_dict(base)
+
+
+def test_beach_geometry():
+    case = _case(tank={"length": 3.0, "beach_start": 1.0, "beach_slope": 1 / 5})
+    layout = build_layout(
+        case, max_excursion=0.05, rho0=1000.0, gravity=9.81, b=1e5, gamma=7.0, cutoff=0.07
+    )
+    pos, kind, dp = layout.position, layout.kind, 0.02
+    fluid = pos[kind == FLUID]
+    z_bed = bed_elevation(fluid[:, 0], 0.2, 1.0, 0.2)
+    cos_b = 1 / math.sqrt(1 + 0.2**2)
+    # Every fluid particle lies at least dp/2 above the bed, below still water, inside the tank.
+    assert np.all((fluid[:, 1] - z_bed) * cos_b >= 0.5 * dp - 1e-9)
+    assert np.all(fluid[:, 1] < 0) and np.all((fluid[:, 0] > 0) & (fluid[:, 0] < 3.0))
+    # The beach emerges at x = 1 + 0.2 / 0.2 = 2 m: no water beyond it.
+    assert fluid[:, 0].max() < 2.0
+    # Wall particles lie on or under the bed surface (first layer dp/2 below it).
+    wall = pos[kind == WALL]
+    on_slope = (wall[:, 0] > 1.05) & (wall[:, 0] < 2.5)
+    below = (bed_elevation(wall[on_slope, 0], 0.2, 1.0, 0.2) - wall[on_slope, 1]) * cos_b
+    assert below.min() >= 0.5 * dp * 0.5 and below.max() <= 2.5 * dp
+    # Paddle: two staggered layers behind x = 0, from the bed up to depth + wall top.
+    paddle = pos[kind == PADDLE]
+    np.testing.assert_allclose(sorted(set(np.round(paddle[:, 0], 9))), [-0.03, -0.01])
+    assert paddle[:, 1].max() == pytest.approx(0.2, abs=dp)
+
+
+@pytest.mark.parametrize(
+    "solver",
+    [
+        {"kernel": "cubic", "h_factor": 1.3},
+        {"shepard_every": 10, "density_diffusion": 0.0},
+        {"xsph": 0.5, "laminar_viscosity": 1e-4},
+    ],
+    ids=["cubic", "shepard", "xsph+laminar"],
+)
+def test_solver_options_keep_a_still_tank_hydrostatic(solver):
+    result = simulate(prepare(_case(solver=solver)))
+    assert result.facts["complete"]
+    p = result.records["p"][-4:, 0].mean()
+    assert p == pytest.approx(1000 * 9.81 * 0.16, rel=0.05)
+    # Still in the start-up transient at 0.6 s: rms speed under 2 % and every particle under
+    # 10 % of sqrt(g d).
+    n = result.setup.layout.n_fluid
+    speed = np.linalg.norm(np.asarray(result.state.velocity)[:n], axis=1)
+    assert np.sqrt(np.mean(speed**2)) < 0.02 * math.sqrt(9.81 * 0.2)
+    assert speed.max() < 0.1 * math.sqrt(9.81 * 0.2)
+
+
+def test_snapshots_are_written(tmp_path):
+    case = _case(run={"snapshot_dt": 0.2}, wavemaker={"period": 0.8, "stroke": 0.02})
+    path = tmp_path / "snap.nc"
+    ds = sphjax.run(case, snapshots=path)
+    snap = xr.open_dataset(path, engine="h5netcdf")
+    np.testing.assert_allclose(snap.snapshot_time.values, [0.0, 0.2, 0.4, 0.6], atol=1e-9)
+    assert snap.x.attrs["units"] == "m" and snap.sizes["particle"] == ds.attrs["n_fluid"]
+    # Fluid volume is conserved between snapshots to the density variation (< 1 %).
+    vol = (1.0 / snap.rho).sum("particle").values
+    np.testing.assert_allclose(vol / vol[0], 1.0, atol=0.01)
+
+
+def test_blow_up_is_reported_with_time_and_reason_and_keeps_records():
+    # A density tolerance the paddle start-up exceeds within the first records.
+    case = _case(
+        wavemaker={"period": 0.5, "stroke": 0.08, "ramp_periods": 0.0},
+        solver={"max_density_deviation": 0.002},
+    )
+    with pytest.raises(sphjax.SimulationError, match=r"blow-up at t = .* s.*runaway density") as e:
+        sphjax.run(case)
+    ds = e.value.result
+    assert ds.attrs["complete"] == 0 and ds.attrs["status"] == "failed"
+    assert 0 < ds.sizes["time"] < 13
+    assert np.all(np.isfinite(ds.eta.values))
