@@ -90,14 +90,15 @@ def make_rollout(
 
     max_stroke [m], min_period [s]: the largest stroke and shortest period the rollout will be
     called with (they size the paddle's room and the time step; default: 2x the case's stroke
-    and its period). segment_outputs: records per checkpointed segment (default ~sqrt of the
-    record count). checkpoint: rematerialise segments and steps in reverse mode.
+    and its period). segment_outputs: records per checkpointed segment (default: the divisor of
+    the record count nearest sqrt(records / steps_per_output), which minimises stored carries). checkpoint: rematerialise segments and steps in reverse mode.
     """
     stroke0 = case.wavemaker.resolved_stroke(case.tank.depth)
     max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
     setup = prepare(case, max_stroke=max_stroke, min_period=min_period)
     n_out = setup.n_outputs
-    seg = segment_outputs or _divisor_near(n_out, math.sqrt(n_out))
+    # Reverse mode keeps ~ n_out / seg + seg * steps_per_output carries: balance the two.
+    seg = segment_outputs or _divisor_near(n_out, math.sqrt(n_out / setup.steps_per_output))
     if n_out % seg:
         raise ValueError(
             f"segment_outputs = {seg}: must divide the number of records {n_out} "

@@ -41,7 +41,8 @@ def test_paddle_particles_follow_the_prescribed_motion():
             "tank": {"length": 1.0, "depth": 0.2, "dp": 0.02},
             "wavemaker": {"period": 0.8, "stroke": 0.04, "ramp_periods": 0.5},
             "gauges": {"x": [0.5]},
-            "run": {"t_end": 0.6, "output_dt": 0.05, "progress": False},
+            # Ends at t = T, where the paddle moves at its full speed A sigma.
+            "run": {"t_end": 0.8, "output_dt": 0.05, "progress": False},
         }
     )
     result = simulate(prepare(case))
