@@ -91,7 +91,8 @@ def make_rollout(
     max_stroke [m], min_period [s]: the largest stroke and shortest period the rollout will be
     called with (they size the paddle's room and the time step; default: 2x the case's stroke
     and its period). segment_outputs: records per checkpointed segment (default: the divisor of
-    the record count nearest sqrt(records / steps_per_output), which minimises stored carries). checkpoint: rematerialise segments and steps in reverse mode.
+    the record count nearest sqrt(records / steps_per_output), which minimises stored carries).
+    checkpoint: rematerialise segments and steps in reverse mode.
     """
     stroke0 = case.wavemaker.resolved_stroke(case.tank.depth)
     max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
