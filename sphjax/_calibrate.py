@@ -163,7 +163,16 @@ def calibrate(
         resid = jnp.log(h) - jnp.log(target)
         return h, 0.5 * resid**2, resid * dh / h, health  # dh is dH/dlogS
 
-    step = jax.jit(jax.vmap(member))
+    if targets.size == 1:
+        # One member: no vmap. Under vmap jax-md's conditional neighbour rebuild becomes
+        # "compute both branches" every step, several times slower on CPU.
+        def step(*args):
+            out = member(*(a[0] for a in args))
+            return jax.tree.map(lambda v: jnp.asarray(v)[None], out)
+
+        step = jax.jit(step)
+    else:
+        step = jax.jit(jax.vmap(member))
     opt = optimizer or optax.sgd(1.0)
     log_s = jnp.log(jnp.asarray(start, rollout.setup.dtype))
     opt_state = opt.init(log_s)
