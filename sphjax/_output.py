@@ -44,19 +44,11 @@ def _attr(value):
     return value
 
 
-def to_dataset(result) -> xr.Dataset:
-    """Gauge/probe/energy records of a ``RunResult`` as an ``xarray.Dataset``."""
-    case = result.setup.case
+def record_coords(case, times) -> dict:
+    """Coordinates of the records: ``time`` [s], ``gauge_x`` [m], ``probe_x``, ``probe_z`` [m]."""
     probes = np.asarray(case.probes.points, float).reshape(-1, 2)
-    data_vars = {}
-    for name, (dims, units, long_name) in VARIABLES.items():
-        data_vars[name] = xr.Variable(
-            dims,
-            np.asarray(result.records[name], np.float64),
-            {"units": units, "long_name": long_name},
-        )
-    coords = {
-        "time": ("time", result.times, {"units": "s", "long_name": "simulated time"}),
+    return {
+        "time": ("time", np.asarray(times), {"units": "s", "long_name": "simulated time"}),
         "gauge_x": (
             "gauge",
             np.asarray(case.gauges.x, float),
@@ -73,6 +65,19 @@ def to_dataset(result) -> xr.Dataset:
             {"units": "m", "long_name": "probe z above still-water level"},
         ),
     }
+
+
+def to_dataset(result) -> xr.Dataset:
+    """Gauge/probe/energy records of a ``RunResult`` as an ``xarray.Dataset``."""
+    case = result.setup.case
+    data_vars = {}
+    for name, (dims, units, long_name) in VARIABLES.items():
+        data_vars[name] = xr.Variable(
+            dims,
+            np.asarray(result.records[name], np.float64),
+            {"units": units, "long_name": long_name},
+        )
+    coords = record_coords(case, result.times)
     attrs = {
         "title": f"sphjax wave-flume run: {case.name}",
         "configuration": case.to_json(),

@@ -36,7 +36,7 @@ from ._analysis import first_harmonic, steady_window
 from ._config import Case, load_case
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
-from ._output import VARIABLES, _attr, _versions
+from ._output import VARIABLES, _attr, _versions, record_coords
 from ._simulate import SimulationError, _chunk_size, _progress_bar, make_chunk, prepare
 from ._theory import piston_stroke
 from ._wavemaker import WavemakerParams
@@ -455,25 +455,9 @@ def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> 
             "(NaN where the window holds fewer than 2 periods)",
         },
     )
-    probes = np.asarray(case.probes.points, float).reshape(-1, 2)
     coords = {
         "period": ("period", np.asarray(periods), {"units": "s", "long_name": "wave period"}),
-        "time": ("time", times, {"units": "s", "long_name": "simulated time"}),
-        "gauge_x": (
-            "gauge",
-            gauges,
-            {"units": "m", "long_name": "gauge position from the paddle's rest position"},
-        ),
-        "probe_x": (
-            "probe",
-            probes[:, 0],
-            {"units": "m", "long_name": "probe x from the paddle's rest position"},
-        ),
-        "probe_z": (
-            "probe",
-            probes[:, 1],
-            {"units": "m", "long_name": "probe z above still-water level"},
-        ),
+        **record_coords(case, times),
     }
     if name == "height":
         coords["height"] = (
