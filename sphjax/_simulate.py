@@ -199,24 +199,28 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
     state = jax.jit(setup.init_fn)(nbrs, params)
     records = [jax.tree.map(lambda a: np.asarray(a)[None], setup.observe(state, params, 0.0))]
     snapshots = [_snapshot(setup, state)] if snapshot_every else []
-    done, n_realloc, compile_s = 0, 0, None
+    done, n_realloc, compile_s, stepping_s = 0, 0, 0.0, 0.0
+    compiled = None  # ahead-of-time compiled chunk for the current neighbour-list layout
     status, reason = "complete", ""
     bar = _progress_bar(case.run.t_end, progress)
     n = setup.layout.n_particles
     try:
         while done < setup.n_outputs:
+            if compiled is None:  # compile separately, so throughput excludes it
+                t_compile = time.perf_counter()
+                compiled = chunk.lower(state, nbrs, params).compile()
+                compile_s += time.perf_counter() - t_compile
             t_chunk = time.perf_counter()
-            new_state, new_nbrs, obs = chunk(state, nbrs, params)
+            new_state, new_nbrs, obs = compiled(state, nbrs, params)
             overflow = bool(did_overflow(new_nbrs))
-            if compile_s is None:
-                compile_s = time.perf_counter() - t_chunk
-            if overflow:  # redo the chunk on a bigger list
+            if overflow:  # redo the chunk on a bigger list (a new layout: compile again)
                 old = capacity(nbrs)
                 base = capacity(setup.search.allocate(state.position))
                 extra = max(0, math.ceil(1.5 * old) - base)
                 nbrs = setup.search.allocate(state.position, extra_capacity=extra)
                 state = jax.jit(setup.refresh_fn)(state, nbrs)
                 n_realloc += 1
+                compiled = None
                 continue
             obs = jax.tree.map(np.asarray, obs)
             keep = min(size, setup.n_outputs - done)
@@ -237,6 +241,7 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
             if snapshot_every and done % snapshot_every == 0:
                 snapshots.append(_snapshot(setup, state))
             elapsed = time.perf_counter() - t_chunk
+            stepping_s += elapsed
             if bar is not None:
                 bar.update(keep * case.run.output_dt)
                 bar.set_postfix_str(
@@ -262,8 +267,9 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         "n_steps": n_steps,
         "dt": setup.dt,
         "wall_time_s": wall,
-        "compile_time_s": compile_s or 0.0,
-        "particle_steps_per_s": n * n_steps / max(wall - (compile_s or 0.0), 1e-9),
+        "compile_time_s": compile_s,
+        "stepping_time_s": stepping_s,
+        "particle_steps_per_s": n * n_steps / max(stepping_s, 1e-9),
         "neighbor_capacity": capacity(nbrs),
         "neighbor_reallocations": n_realloc,
         "n_escaped": escaped,
