@@ -19,17 +19,20 @@ import numpy as np
 from ._theory import group_speed
 
 
-def first_harmonic(t, y, period):
+def first_harmonic(t, y, period, weights=None):
     """Least-squares fit y ~ a cos(sigma t) + b sin(sigma t) + c: returns (amplitude, phase, c).
 
-    t: times [s]; y: record (same length); period [s]. amplitude = sqrt(a^2 + b^2) and
-    phase = atan2(-b, a) so that y ~ amplitude cos(sigma t + phase) + c. Works with NumPy or JAX.
+    t: times [s]; y: record (same length); period [s]; weights: optional per-sample weights
+    (e.g. 0/1 to select a window without changing array shapes, so the fit can be vmapped).
+    amplitude = sqrt(a^2 + b^2) and phase = atan2(-b, a) so that
+    y ~ amplitude cos(sigma t + phase) + c. Works with NumPy or JAX (differentiable).
     """
-    xp = jnp if any(isinstance(v, jnp.ndarray) for v in (t, y, period)) else np
+    args = (t, y, period, weights)
+    xp = jnp if any(isinstance(v, jnp.ndarray) for v in args) else np
     sigma = 2.0 * math.pi / period
     basis = xp.stack([xp.cos(sigma * t), xp.sin(sigma * t), xp.ones_like(t)], axis=1)
-    gram = basis.T @ basis
-    coef = xp.linalg.solve(gram, basis.T @ y)
+    weighted = basis if weights is None else basis * weights[:, None]
+    coef = xp.linalg.solve(weighted.T @ basis, weighted.T @ y)
     return xp.hypot(coef[0], coef[1]), xp.arctan2(-coef[1], coef[0]), coef[2]
 
 

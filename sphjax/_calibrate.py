@@ -20,7 +20,7 @@ import numpy as np
 import optax
 import xarray as xr
 
-from ._analysis import steady_window
+from ._analysis import first_harmonic, steady_window
 from ._rollout import Rollout, check_health, make_rollout
 from ._theory import piston_stroke
 
@@ -34,12 +34,8 @@ def window_weights(times, window) -> np.ndarray:
 def weighted_harmonic_height(times, eta, period, weights):
     """First-harmonic height 2 a1 [m] of ``eta`` under 0/1 ``weights`` (differentiable)."""
     t = jnp.asarray(times, eta.dtype)
-    w = jnp.asarray(weights, eta.dtype)
-    sigma = 2.0 * jnp.pi / period
-    basis = jnp.stack([jnp.cos(sigma * t), jnp.sin(sigma * t), jnp.ones_like(t)], axis=1)
-    bw = basis * w[:, None]
-    coef = jnp.linalg.solve(bw.T @ basis, bw.T @ eta)
-    return 2.0 * jnp.hypot(coef[0], coef[1])
+    amplitude, _, _ = first_harmonic(t, eta, period, jnp.asarray(weights, eta.dtype))
+    return 2.0 * amplitude
 
 
 def measurement_window(case, gauge_x: float, period: float | None = None, min_periods=2.0):

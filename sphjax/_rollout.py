@@ -25,7 +25,6 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._analysis import first_harmonic
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
 from ._simulate import Setup, prepare
@@ -167,15 +166,3 @@ def check_health(rollout: Rollout, health) -> None:
             f"rollout blew up at t = {step * rollout.setup.dt:.4f} s (step {step}): "
             f"{STATUS_MESSAGES[int(status[i])]}"
         )
-
-
-def harmonic_height(times, eta, period, window):
-    """Differentiable first-harmonic wave height 2 a1 [m] of ``eta`` over ``window`` (t0, t1).
-
-    times (T,) [s] (static NumPy); eta (T,) [m]; period [s] (may be traced).
-    """
-    times = np.asarray(times)
-    sel = np.flatnonzero((times >= window[0]) & (times <= window[1]))
-    t = jnp.asarray(times[sel], eta.dtype)
-    amp, _, _ = first_harmonic(t, eta[sel], period)
-    return 2.0 * amp
