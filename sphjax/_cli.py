@@ -1,4 +1,5 @@
-"""The ``sphjax`` command line: ``sphjax run|calibrate|sweep CASE.toml ... [--set k=v]``.
+"""The ``sphjax`` command line: ``sphjax run|calibrate|sweep CASE.toml ... [--set k=v]`` and
+``sphjax validate --out DIR [--quick]``.
 
 Subcommands are small functions registered in :data:`COMMANDS` with :func:`command`; each gets
 its argparse sub-parser through ``configure`` and returns an exit code. Exit codes: 0 success,
@@ -300,6 +301,54 @@ def _sweep(args: argparse.Namespace) -> int:
         f"wall time {ds.attrs['wall_time_s']:.1f} s -> {args.out}"
     )
     return EXIT_OK
+
+
+def _configure_validate(parser: argparse.ArgumentParser) -> None:
+    from ._validation import CASE_NAMES
+
+    parser.add_argument(
+        "--out", type=Path, required=True, metavar="DIR", help="directory for the report"
+    )
+    parser.add_argument(
+        "--quick", action="store_true", help="coarse resolution (minutes), looser tolerances"
+    )
+    parser.add_argument(
+        "--case",
+        action="append",
+        choices=CASE_NAMES,
+        metavar="NAME",
+        help=f"run only this case (repeatable); one of: {', '.join(CASE_NAMES)}",
+    )
+    parser.add_argument(
+        "--no-progress", dest="progress", action="store_false", help="no progress output"
+    )
+
+
+@command(
+    "validate",
+    "run the validation suite; writes DIR/report.md, DIR/summary.json and PNG figures",
+    _configure_validate,
+)
+def _validate(args: argparse.Namespace) -> int:
+    from ._validation import validate
+
+    if args.out.exists() and not args.out.is_dir():
+        raise UsageError(f"--out {args.out}: exists and is not a directory")
+    command = f"sphjax validate --out {args.out}" + (" --quick" if args.quick else "")
+    command += "".join(f" --case {c}" for c in args.case or [])
+    summary = validate(
+        args.out, quick=args.quick, cases=args.case, progress=args.progress, command=command
+    )
+    for key, case in summary["cases"].items():
+        checks = case["checks"].values()
+        passed = sum(c["passed"] for c in checks)
+        state = "pass" if case["passed"] else "FAIL"
+        print(
+            f"{key:15s} {state:4s}  {passed}/{len(checks)} checks"
+            + (f"  {case['error']}" if case["error"] else "")
+        )
+    print(f"{PROG}: report -> {args.out / 'report.md'}, summary -> {args.out / 'summary.json'}")
+    return EXIT_OK if summary["passed"] else EXIT_FAILED
 
 
 # --------------------------------------------------------------------------- entry point

@@ -249,6 +249,9 @@ class Tank(_Section):
         beach_slope: beach slope, rise over run [-], in (0, 1]; given together with beach_start.
         boundary_layers: layers of boundary particles in walls and bed [-], 2..4.
         wall_height: wall top above the still-water level [m], > 0; None means = depth.
+        fluid_length: length of the initial body of water from the paddle [m], in
+            (0, length]; None = the whole tank. A shorter column with ``wavemaker.kind = "none"``
+            is a dam break (the water is released at t = 0 onto a dry bed).
     """
 
     SECTION: ClassVar[str] = "tank"
@@ -259,6 +262,7 @@ class Tank(_Section):
     beach_slope: float | None = _field("float", None, _interval(0.0, 1.0, lo_open=True))
     boundary_layers: int = _field("int", 2, _interval(2, 4))
     wall_height: float | None = _field("float", None, _POSITIVE, "m")
+    fluid_length: float | None = _field("float", None, _POSITIVE, "m")
 
     @property
     def wall_top(self) -> float:
@@ -276,6 +280,9 @@ class Tank(_Section):
                 f"given without tank.beach_{other}; "
                 "a beach needs both tank.beach_start and tank.beach_slope",
             )
+        if self.fluid_length is not None and self.fluid_length > self.length:
+            rule = f"must be in (0, tank.length = {self.length:g}] [m]"
+            raise _fail("tank.fluid_length", self.fluid_length, rule)
         if self.beach_start is not None and self.beach_start >= self.length:
             rule = f"must be in (0, tank.length = {self.length:g}) [m]"
             raise _fail("tank.beach_start", self.beach_start, rule)

@@ -111,7 +111,16 @@ def build_layout(
     slope, x_beach = tank.beach_slope, tank.beach_start
 
     # Fluid lattice, kept where it lies at least dp/2 (perpendicular) above the bed.
-    xs = np.arange(0.5 * dp, length - 0.5 * dp + 1e-9, dp)
+    if tank.fluid_length is None:
+        xs = np.arange(0.5 * dp, length - 0.5 * dp + 1e-9, dp)
+    else:  # a column of water (dam break): exactly fluid_length wide
+        nx = round(tank.fluid_length / dp)
+        if nx < 1 or abs(nx * dp - tank.fluid_length) > 1e-6 * tank.fluid_length:
+            raise ValueError(
+                f"tank.fluid_length / tank.dp = {tank.fluid_length} / {dp} = "
+                f"{tank.fluid_length / dp:.6g}: must be a whole number of particle spacings"
+            )
+        xs = (np.arange(nx) + 0.5) * dp
     zs = -depth + (np.arange(nz) + 0.5) * dp
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     fluid = np.stack([gx.ravel(), gz.ravel()], axis=1)

@@ -1,9 +1,9 @@
 """Particle state and the symplectic (position-Verlet) time step of SPHysics / DualSPHysics.
 
-``init_fn, step_fn = symplectic(layout, const, dt, search)`` in the style of jax-md: the state
-is a frozen PyTree dataclass that caches the rates at its own time level, so each step
-evaluates the rates once at the half step and once at the new time level (the latter is the
-next step's predictor input).
+``init_fn, step_fn, refresh_fn = symplectic(layout, const, dt, search)`` in the style of
+jax-md: the state is a frozen PyTree dataclass that caches the rates at its own time level, so
+each step evaluates the rates once at the half step and once at the new time level (the latter
+is the next step's predictor input). ``_Flume`` holds what a step needs of the layout.
 """
 
 from __future__ import annotations
@@ -74,59 +74,86 @@ class SPHState:
         return dataclasses.replace(self, **kw)
 
 
-def symplectic(
-    layout: Layout,
-    const: SPHConstants,
-    dt: float,
-    search,
-    max_density_deviation: float = 0.3,
-    dtype=jnp.float32,
-):
-    """Build ``(init_fn, step_fn, refresh_fn)`` for a flume layout.
+class _Flume:
+    """What a time step needs of one layout: boundary kinematics, rates, escape, filter,
+    health and the initial state (a plain closure holder, not a PyTree)."""
 
-    init_fn(nbrs, params) -> SPHState at rest with hydrostatic density and cached rates.
-    step_fn(state, nbrs, params) -> (state, nbrs): one symplectic step of ``dt`` [s].
-    refresh_fn(state, nbrs) -> state with its cached rates recomputed (after re-allocation).
-    """
-    is_fluid = layout.kind == FLUID
-    is_paddle = jnp.asarray(layout.kind == PADDLE)
-    is_fluid_j = jnp.asarray(is_fluid)
-    mass = jnp.asarray(layout.mass, dtype)
-    position0 = jnp.asarray(layout.position, dtype)
-    n_fluid = layout.n_fluid
-    graveyard = jnp.zeros_like(position0).at[:n_fluid].set(jnp.asarray(layout.graveyard, dtype))
-    density0 = jnp.asarray(layout.density, dtype)
-    lo = jnp.asarray(layout.domain_lo, dtype)
-    hi = jnp.asarray(layout.domain_hi, dtype)
-    rho_h = make_hydrostatic_density(const) if const.delta > 0 else None
-    dt = jnp.asarray(dt, dtype)
+    def __init__(self, layout: Layout, const: SPHConstants, search, max_dev: float, dtype):
+        self.const, self.search, self.dtype, self.max_dev = const, search, dtype, max_dev
+        self.is_fluid = layout.kind == FLUID
+        self.is_fluid_j = jnp.asarray(self.is_fluid)
+        self.is_paddle = jnp.asarray(layout.kind == PADDLE)
+        self.mass = jnp.asarray(layout.mass, dtype)
+        self.position0 = jnp.asarray(layout.position, dtype)
+        n_fluid = layout.n_fluid
+        self.graveyard = (
+            jnp.zeros_like(self.position0).at[:n_fluid].set(jnp.asarray(layout.graveyard, dtype))
+        )
+        self.density0 = jnp.asarray(layout.density, dtype)
+        self.lo = jnp.asarray(layout.domain_lo, dtype)
+        self.hi = jnp.asarray(layout.domain_hi, dtype)
+        self.rho_h = make_hydrostatic_density(const) if const.delta > 0 else None
 
-    def boundary_kinematics(params, t):
+    def impose(self, position, velocity, density, params, t):
+        """Impose wall/paddle kinematics at time t; boundary density never drops below rho0."""
         x, v = paddle_motion(params, t)
         zero = jnp.zeros_like(x)
-        pos = position0 + jnp.where(is_paddle[:, None], jnp.stack([x, zero]), 0.0)
-        vel = jnp.where(is_paddle[:, None], jnp.stack([v, zero]), 0.0)
-        return pos, vel
-
-    def impose(position, velocity, density, params, t):
-        """Impose wall/paddle kinematics; boundary density never drops below rho0."""
-        pos_b, vel_b = boundary_kinematics(params, t)
-        fluid = is_fluid_j[:, None]
+        pos_b = self.position0 + jnp.where(self.is_paddle[:, None], jnp.stack([x, zero]), 0.0)
+        vel_b = jnp.where(self.is_paddle[:, None], jnp.stack([v, zero]), 0.0)
+        fluid = self.is_fluid_j[:, None]
         position = jnp.where(fluid, position, pos_b)
         velocity = jnp.where(fluid, velocity, vel_b)
-        density = jnp.where(is_fluid_j, density, jnp.maximum(density, const.rho0))
+        density = jnp.where(self.is_fluid_j, density, jnp.maximum(density, self.const.rho0))
         return position, velocity, density
 
-    def rates(position, velocity, density, nbrs, active):
+    def rates(self, position, velocity, density, nbrs, active):
         return compute_rates(
-            position, velocity, density, nbrs.idx, active, mass, is_fluid, const, rho_h
+            position, velocity, density, nbrs.idx, active, self.mass, self.is_fluid,
+            self.const, self.rho_h,
+        )  # fmt: skip
+
+    def park_escaped(self, pos, vel, rho, active):
+        """Fluid particles outside the domain go to the graveyard, inactive, at rest."""
+        inside = jnp.all((pos >= self.lo) & (pos <= self.hi), axis=1)
+        active = active & (inside | ~self.is_fluid_j)
+        pos = jnp.where(active[:, None], pos, self.graveyard)
+        vel = jnp.where(active[:, None], vel, 0.0)
+        rho = jnp.where(active, rho, self.density0)
+        return pos, vel, rho, active
+
+    def filter_density(self, step, pos, rho, nbrs, active):
+        """The Shepard filter every ``shepard_every`` steps (if enabled)."""
+        if self.const.shepard_every <= 0:
+            return rho
+        return jax.lax.cond(
+            step % self.const.shepard_every == 0,
+            lambda r: shepard_filter(
+                pos, r, nbrs.idx, active, self.mass, self.is_fluid, self.const
+            ),
+            lambda r: r,
+            rho,
         )
 
-    def init_fn(nbrs, params: WavemakerParams) -> SPHState:
-        zero_t = jnp.zeros((), dtype)
-        pos, vel, rho = impose(position0, jnp.zeros_like(position0), density0, params, zero_t)
+    def health(self, state: SPHState, step, pos, vel, rho, active):
+        """(status, fail_step): the first failure is kept with its step."""
+        finite = (
+            jnp.all(jnp.isfinite(pos)) & jnp.all(jnp.isfinite(vel)) & jnp.all(jnp.isfinite(rho))
+        )
+        fluid = active & self.is_fluid_j
+        dev = jnp.max(jnp.where(fluid, jnp.abs(rho / self.const.rho0 - 1.0), 0.0))
+        code = jnp.where(~finite, NAN, jnp.where(dev > self.max_dev, DENSITY, OK))
+        first = (state.status == OK) & (code != OK)
+        status = jnp.where(first, code, state.status).astype(jnp.int32)
+        fail_step = jnp.where(first, step, state.fail_step).astype(jnp.int32)
+        return status, fail_step
+
+    def init_fn(self, nbrs, params: WavemakerParams) -> SPHState:
+        zero_t = jnp.zeros((), self.dtype)
+        pos, vel, rho = self.impose(
+            self.position0, jnp.zeros_like(self.position0), self.density0, params, zero_t
+        )
         active = jnp.ones(pos.shape[0], bool)
-        acc, drho, drift = rates(pos, vel, rho, nbrs, active)
+        acc, drho, drift = self.rates(pos, vel, rho, nbrs, active)
         return SPHState(
             position=pos,
             velocity=vel,
@@ -140,56 +167,58 @@ def symplectic(
             fail_step=jnp.full((), -1, jnp.int32),
         )
 
+    def refresh_fn(self, state: SPHState, nbrs) -> SPHState:
+        """Recompute the cached rates of ``state`` with the neighbour list ``nbrs``."""
+        acc, drho, drift = self.rates(
+            state.position, state.velocity, state.density, nbrs, state.active
+        )
+        return state.replace(acceleration=acc, density_rate=drho, drift=drift)
+
+
+def symplectic(
+    layout: Layout,
+    const: SPHConstants,
+    dt: float,
+    search,
+    max_density_deviation: float = 0.3,
+    dtype=jnp.float32,
+):
+    """Build ``(init_fn, step_fn, refresh_fn)``: the symplectic step of SPHysics/DualSPHysics.
+
+    init_fn(nbrs, params) -> SPHState at rest with hydrostatic density and cached rates.
+    step_fn(state, nbrs, params) -> (state, nbrs): one step of ``dt`` [s]; two rate
+    evaluations (at n + 1/2, and at n + 1 for the next predictor), second order.
+    refresh_fn(state, nbrs) -> state with its cached rates recomputed (after re-allocation).
+    """
+    f = _Flume(layout, const, search, max_density_deviation, dtype)
+    dt = jnp.asarray(dt, dtype)
+
     def step_fn(state: SPHState, nbrs, params: WavemakerParams):
         t = state.step.astype(dtype) * dt
         half = 0.5 * dt
         # Predictor to n + 1/2.
         pos_h = state.position + half * (state.velocity + state.drift)
         vel_h = state.velocity + half * state.acceleration
-        rho_h_ = state.density + half * state.density_rate
-        pos_h, vel_h, rho_h_ = impose(pos_h, vel_h, rho_h_, params, t + half)
+        rho_h = state.density + half * state.density_rate
+        pos_h, vel_h, rho_h = f.impose(pos_h, vel_h, rho_h, params, t + half)
         nbrs = search.update(pos_h, nbrs)
-        acc_h, drho_h, drift_h = rates(pos_h, vel_h, rho_h_, nbrs, state.active)
+        acc_h, drho_h, drift_h = f.rates(pos_h, vel_h, rho_h, nbrs, state.active)
         # Corrector to n + 1.
         vel = state.velocity + dt * acc_h
         pos = state.position + dt * (0.5 * (vel + state.velocity) + drift_h)
-        eps = -(drho_h / rho_h_) * dt
+        eps = -(drho_h / rho_h) * dt
         rho = state.density * (2.0 - eps) / (2.0 + eps)
-        pos, vel, rho = impose(pos, vel, rho, params, t + dt)
-        # Fluid particles that left the domain are parked in the graveyard, inactive.
-        inside = jnp.all((pos >= lo) & (pos <= hi), axis=1)
-        active = state.active & (inside | ~is_fluid_j)
-        pos = jnp.where(active[:, None], pos, graveyard)
-        vel = jnp.where(active[:, None], vel, 0.0)
-        rho = jnp.where(active, rho, density0)
+        pos, vel, rho = f.impose(pos, vel, rho, params, t + dt)
+        pos, vel, rho, active = f.park_escaped(pos, vel, rho, state.active)
         nbrs = search.update(pos, nbrs)
         step = state.step + 1
-        if const.shepard_every > 0:
-            rho = jax.lax.cond(
-                step % const.shepard_every == 0,
-                lambda r: shepard_filter(pos, r, nbrs.idx, active, mass, is_fluid, const),
-                lambda r: r,
-                rho,
-            )
-        acc, drho, drift = rates(pos, vel, rho, nbrs, active)
-        # Health: the first failure is kept with its step.
-        finite = (
-            jnp.all(jnp.isfinite(pos)) & jnp.all(jnp.isfinite(vel)) & jnp.all(jnp.isfinite(rho))
-        )
-        dev = jnp.max(jnp.where(active & is_fluid_j, jnp.abs(rho / const.rho0 - 1.0), 0.0))
-        code = jnp.where(~finite, NAN, jnp.where(dev > max_density_deviation, DENSITY, OK))
-        first = (state.status == OK) & (code != OK)
-        status = jnp.where(first, code, state.status).astype(jnp.int32)
-        fail_step = jnp.where(first, step, state.fail_step).astype(jnp.int32)
+        rho = f.filter_density(step, pos, rho, nbrs, active)
+        acc, drho, drift = f.rates(pos, vel, rho, nbrs, active)
+        status, fail_step = f.health(state, step, pos, vel, rho, active)
         new = SPHState(pos, vel, rho, acc, drho, drift, active, step, status, fail_step)
         return new, nbrs
 
-    def refresh_fn(state: SPHState, nbrs) -> SPHState:
-        """Recompute the cached rates of ``state`` with the neighbour list ``nbrs``."""
-        acc, drho, drift = rates(state.position, state.velocity, state.density, nbrs, state.active)
-        return state.replace(acceleration=acc, density_rate=drho, drift=drift)
-
-    return init_fn, step_fn, refresh_fn
+    return f.init_fn, step_fn, f.refresh_fn
 
 
 __all__ = ["SPHState", "STATUS_MESSAGES", "symplectic"]

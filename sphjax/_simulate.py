@@ -51,6 +51,10 @@ class Setup:
     observe: Any
     params: WavemakerParams
     dtype: Any
+    # The initial neighbour list and the compiled chunks (by records per chunk and list
+    # structure), shared by every run of this set-up and by copies made with
+    # ``dataclasses.replace`` for other wavemaker parameters: such runs compile once.
+    cache: dict = dataclasses.field(default_factory=dict, repr=False)
 
 
 def resolve_dtype(name: str):
@@ -192,10 +196,13 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
     snap_dt = case.run.snapshot_dt
     snapshot_every = round(snap_dt / case.run.output_dt) if snap_dt else None
     size = _chunk_size(setup, snapshot_every)
-    chunk = make_chunk(setup, size)
+    chunk = None
     wall0 = time.perf_counter()
 
-    nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
+    nbrs = setup.cache.get("initial_neighbors")
+    if nbrs is None:  # jax-md's list carries new static functions per allocation: keep one
+        nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
+        setup.cache["initial_neighbors"] = nbrs
     state = jax.jit(setup.init_fn)(nbrs, params)
     records = [jax.tree.map(lambda a: np.asarray(a)[None], setup.observe(state, params, 0.0))]
     snapshots = [_snapshot(setup, state)] if snapshot_every else []
@@ -207,8 +214,18 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
     try:
         while done < setup.n_outputs:
             if compiled is None:  # compile separately, so throughput excludes it
+                args = (state, nbrs, params)
+                key = (
+                    size,
+                    jax.tree_util.tree_structure(args),
+                    *map(jax.typeof, jax.tree.leaves(args)),
+                )
+                compiled = setup.cache.get(key)
+            if compiled is None:
                 t_compile = time.perf_counter()
+                chunk = chunk or make_chunk(setup, size)
                 compiled = chunk.lower(state, nbrs, params).compile()
+                setup.cache[key] = compiled
                 compile_s += time.perf_counter() - t_compile
             t_chunk = time.perf_counter()
             new_state, new_nbrs, obs = compiled(state, nbrs, params)
@@ -243,7 +260,7 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
             elapsed = time.perf_counter() - t_chunk
             stepping_s += elapsed
             if bar is not None:
-                bar.update(keep * case.run.output_dt)
+                bar.update(min(keep * case.run.output_dt, bar.total - bar.n))
                 bar.set_postfix_str(
                     f"{n * keep * setup.steps_per_output / elapsed:.3g} particle-steps/s"
                 )

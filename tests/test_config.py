@@ -264,6 +264,13 @@ def test_beach_outside_tank():
     )
 
 
+def test_fluid_length_beyond_tank():
+    raises(
+        with_section(MINIMAL, "tank", fluid_length=12.0),
+        "tank.fluid_length = 12.0: must be in (0, tank.length = 10] [m]",
+    )
+
+
 def test_both_height_and_stroke():
     raises(
         with_section(PISTON, "wavemaker", height=0.05),

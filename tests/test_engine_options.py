@@ -49,6 +49,37 @@ def test_beach_geometry():
     assert paddle[:, 1].max() == pytest.approx(0.2, abs=dp)
 
 
+def test_dam_break_column_geometry():
+    case = _case(tank={"length": 0.5, "depth": 0.2, "dp": 0.01, "fluid_length": 0.1})
+    layout = build_layout(
+        case, max_excursion=0.0, rho0=1000.0, gravity=9.81, b=1e5, gamma=7.0, cutoff=0.04
+    )
+    fluid = layout.position[layout.kind == FLUID]
+    assert len(fluid) == 10 * 20  # a / dp columns, 2 a / dp rows
+    assert fluid[:, 0].min() == pytest.approx(0.005) and fluid[:, 0].max() == pytest.approx(0.095)
+    bad = _case(tank={"length": 0.5, "depth": 0.2, "dp": 0.01, "fluid_length": 0.105})
+    with pytest.raises(ValueError, match="tank.fluid_length / tank.dp"):
+        build_layout(
+            bad, max_excursion=0.0, rho0=1000.0, gravity=9.81, b=1e5, gamma=7.0, cutoff=0.04
+        )
+
+
+def test_runs_sharing_a_setup_compile_once():
+    import dataclasses
+
+    from sphjax._simulate import default_params
+
+    case = _case(wavemaker={"period": 0.8, "stroke": 0.02}, run={"t_end": 0.2})
+    setup = prepare(case, max_stroke=0.04, min_period=0.6)
+    first = simulate(setup)
+    other = case.with_overrides({"wavemaker.stroke": 0.04, "wavemaker.period": 0.6})
+    params = default_params(other, setup.dtype)
+    second = simulate(dataclasses.replace(setup, case=other, params=params))
+    assert first.facts["compile_time_s"] > 0 and second.facts["compile_time_s"] == 0
+    # ... and the second run really used its own parameters.
+    assert np.abs(second.records["paddle_x"]).max() > np.abs(first.records["paddle_x"]).max()
+
+
 @pytest.mark.parametrize(
     "solver",
     [

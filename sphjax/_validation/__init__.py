@@ -1,0 +1,80 @@
+"""The validation suite: ``sphjax validate --out DIR [--quick]`` or :func:`validate`.
+
+Each case is a module with ``validate(mode, out, progress) -> CaseReport``; :data:`CASES` lists
+them in report order. ``mode`` is "quick" (coarse, a few minutes in all, run by the test suite)
+or "full" (the resolutions and tolerances of the validation issue).
+"""
+
+from __future__ import annotations
+
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from ._report import CaseReport, Check, write_report
+
+MODES = ("quick", "full")
+
+
+def _cases() -> dict[str, Callable]:
+    from . import _beach, _dam_break, _hydrostatic, _thesis, _waves
+
+    return {
+        "hydrostatic": _hydrostatic.validate,
+        "dam_break": _dam_break.validate,
+        "regular_waves": _waves.validate_regular,
+        "convergence": _waves.validate_convergence,
+        "thesis_flume": _thesis.validate,
+        "beach": _beach.validate,
+    }
+
+
+CASE_NAMES = ("hydrostatic", "dam_break", "regular_waves", "convergence", "thesis_flume", "beach")
+
+
+def validate(
+    out: str | Path,
+    *,
+    quick: bool = False,
+    cases: Sequence[str] | None = None,
+    progress: bool = True,
+    command: str | None = None,
+) -> dict:
+    """Run the validation cases, write ``out/report.md``, ``out/summary.json`` and the PNG
+    figures, and return the summary (``summary["passed"]`` is True when every check passed).
+
+    quick: coarse resolution and the tolerances stated for it; cases: a subset of
+    :data:`CASE_NAMES` (default all); progress: print a line per case and per-run progress bars.
+    A case that fails to run (a blow-up) is reported as failed with its error; the others go on.
+    """
+    mode = "quick" if quick else "full"
+    registry = _cases()
+    selected = list(CASE_NAMES if cases is None else cases)
+    for name in selected:
+        if name not in registry:
+            raise ValueError(f"case = {name!r}: must be one of {', '.join(CASE_NAMES)}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    command = command or f"sphjax validate --out {out}" + (" --quick" if quick else "")
+    reports: list[CaseReport] = []
+    for name in selected:
+        if progress:
+            print(f"[validate {mode}] {name} ...", file=sys.stderr, flush=True)
+        try:
+            report = registry[name](mode, out, progress=progress)
+        except KeyboardInterrupt:
+            reports.append(CaseReport(key=name, title=name, error="interrupted by the user"))
+            break
+        except Exception as error:  # a case that cannot run is a failed case, not a crash
+            report = CaseReport(key=name, title=name, error=f"{type(error).__name__}: {error}")
+            report.notes.append("```\n" + traceback.format_exc() + "```")
+        reports.append(report)
+        write_report(out, reports, mode, command)  # keep what is done if a later case dies
+        if progress:
+            state = "pass" if report.passed else "FAIL"
+            print(f"[validate {mode}] {name}: {state}", file=sys.stderr, flush=True)
+    return write_report(out, reports, mode, command)
+
+
+__all__ = ["CASE_NAMES", "MODES", "CaseReport", "Check", "validate"]

@@ -1,0 +1,154 @@
+"""The validation suite: its measures on synthetic data, and the quick mode end to end.
+
+The quick mode (``sphjax validate --quick``) runs every case at coarse resolution; its
+tolerances are those of ``sphjax._validation`` for mode "quick" and are stated in the report:
+hydrostatic bed pressure 1 %, profile 2 %, surface dp/2; dam-break front RMS 15 %; regular
+waves at H/dp = 2 height 15 %, wavelength 5 %, orbital velocities 20 %, decay over 3 L 25 %,
+energy 25 %; convergence: the error falls at each refinement; thesis flume and beaches run to
+the end without blow-up.
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from sphjax._cli import main
+from sphjax._validation import CASE_NAMES, _beach, _dam_break
+from sphjax._validation._report import CaseReport, Check, write_report
+
+# --------------------------------------------------------------------------- measures
+
+
+def test_check_senses_and_nan():
+    assert Check("a", "", 0.5, 1.0).passed
+    assert not Check("a", "", 1.5, 1.0).passed
+    assert Check("a", "", 1.5, 1.0, sense=">=").passed
+    assert not Check("a", "", float("nan"), 1.0).passed  # NaN never passes
+    assert Check("t", "", "plunging", "plunging", sense="==").passed
+    assert not Check("t", "", "spilling", "plunging", sense="==").passed
+    with pytest.raises(ValueError, match="sense"):
+        Check("a", "", 1.0, 1.0, sense="<")
+
+
+def test_report_files(tmp_path):
+    r = CaseReport(key="k", title="K")
+    r.check("x", "value", 1.0, 2.0, "%")
+    r.check("y", "value", 3.0, 2.0, "%")
+    summary = write_report(tmp_path, [r], "quick", "cmd")
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert on_disk == json.loads(json.dumps(summary))
+    assert on_disk["passed"] is False
+    assert on_disk["cases"]["k"]["checks"]["y"] == {
+        "description": "value",
+        "value": 3.0,
+        "tolerance": 2.0,
+        "sense": "<=",
+        "unit": "%",
+        "passed": False,
+    }
+    assert "**FAIL**" in (tmp_path / "report.md").read_text()
+    with pytest.raises(ValueError, match="twice"):
+        r.check("x", "again", 1.0, 2.0)
+
+
+def test_dam_break_shift_recovers_a_planted_delay():
+    t_ref, z_ref = _dam_break.load_reference()
+    assert len(t_ref) == 15 and z_ref[0] == pytest.approx(1.11)
+    t = np.linspace(0, 4, 400)
+    lagging = np.interp(t - 0.2, t_ref, z_ref, left=1.0)  # the front 0.2 behind the reference
+    shift, rms = _dam_break.best_shift(t, lagging, t_ref[1:], z_ref[1:])
+    assert shift == pytest.approx(-0.2, abs=0.006) and rms < 1e-3
+    leading = np.interp(t + 0.1, t_ref, z_ref)  # 0.1 ahead: a positive shift
+    assert _dam_break.best_shift(t, leading, t_ref[1:], z_ref[1:])[0] == pytest.approx(
+        0.1, abs=0.006
+    )
+
+
+def test_breaking_measures_detect_an_overhang():
+    dp, slope = 0.02, 1 / 15
+    xs, zs = np.meshgrid(np.arange(0, 2, dp), np.arange(-0.2, 0.0, dp), indexing="ij")
+    x, z = xs.ravel(), zs.ravel()
+    # A jet: two layers of particles 0.1 m above the surface, over 0.12 m of x.
+    jx, jz = np.meshgrid(np.arange(1.0, 1.12, dp), [0.1, 0.1 + dp], indexing="ij")
+    snap = {
+        "x": np.r_[x, jx.ravel()],
+        "z": np.r_[z, jz.ravel()],
+        "u": np.zeros(len(x) + jx.size),
+        "active": np.ones(len(x) + jx.size, bool),
+    }
+    m = _beach.breaking_measures(snap, slope, dp)
+    assert m["overturn"] == pytest.approx(0.12, abs=1.01 * dp)  # 6 columns, +-1 from binning
+    assert m["crest_ratio"] == 0.0
+    assert _beach.classify(m["overturn"], 0.0, 0.1, dp) == "plunging"
+    assert _beach.classify(0.0, 1.2, 0.1, dp) == "spilling"
+    assert _beach.classify(0.0, 0.5, 0.1, dp) == "surging"
+
+
+def test_beach_predictions_match_the_thesis_tables():
+    for _label, slope, amplitude, thesis_type in _beach.BEACHES:
+        pred = _beach.predicted_types(slope, amplitude)
+        assert pred["grilli"] == thesis_type
+    # Thesis table 4.3 lists H'0 = 0.6, 0.6, 0.3: Biesel gives 0.64 and 0.32.
+    assert _beach.predicted_types(1 / 15, 0.1)["relative_height"] == pytest.approx(0.64, abs=0.02)
+
+
+# --------------------------------------------------------------------------- quick mode
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("validate")
+    code = main(["validate", "--out", str(out), "--quick", "--no-progress"])
+    return code, out, json.loads((out / "summary.json").read_text())
+
+
+def test_quick_runs_every_case_and_writes_the_report(quick):
+    code, out, summary = quick
+    assert list(summary["cases"]) == list(CASE_NAMES)
+    assert summary["mode"] == "quick"
+    report = (out / "report.md").read_text()
+    for case in summary["cases"].values():
+        assert case["error"] is None
+    for name in [
+        line.split("](")[1].rstrip(")") for line in report.splitlines() if line.startswith("![")
+    ]:
+        assert (out / name).stat().st_size > 10_000, name  # a real PNG, not an empty canvas
+    assert code == (0 if summary["passed"] else 1)
+
+
+@pytest.mark.parametrize("case", CASE_NAMES)
+def test_quick_case_passes(quick, case):
+    _, _, summary = quick
+    failed = {k: v for k, v in summary["cases"][case]["checks"].items() if not v["passed"]}
+    assert summary["cases"][case]["checks"], "a case without checks validates nothing"
+    assert not failed, failed
+
+
+def test_quick_numbers_are_physical(quick):
+    _, _, summary = quick
+    hs = summary["cases"]["hydrostatic"]["checks"]
+    assert hs["bed_pressure"]["value"] < 1.0
+    waves = summary["cases"]["regular_waves"]["checks"]
+    assert waves["case1_wavelength"]["value"] < 5.0
+    assert summary["cases"]["convergence"]["facts"]["observed_order"] > 0
+    assert math.isfinite(summary["cases"]["dam_break"]["facts"]["time_shift"])
+
+
+# --------------------------------------------------------------------------- full mode
+
+
+@pytest.mark.full_validation
+def test_full_validation_passes(tmp_path):
+    """``sphjax validate --out DIR``: every case at full resolution and tolerance (hours)."""
+    code = main(["validate", "--out", str(tmp_path), "--no-progress"])
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    failed = {
+        f"{case}.{name}": check
+        for case, data in summary["cases"].items()
+        for name, check in data["checks"].items()
+        if not check["passed"]
+    }
+    assert not failed, failed
+    assert code == 0
