@@ -2,12 +2,14 @@
 
     python benchmarks/throughput.py [--json OUT.json] [--sizes 5000,20000,80000]
                                     [--dtypes float32,float64] [--seconds 5]
+                                    [--integrators symplectic,verlet]
 
 The case is a piston wave flume 10 m long and 0.4 m deep (regular waves, T = 1.2 s, H = 0.05 m)
 with the default solver (Wendland, h = 1.6 dp, delta-SPH, dynamic boundaries): dp is chosen so
-that fluid + boundary particles are close to each requested size. One "step" is a full
-symplectic step: two rate evaluations, two neighbour-list updates (rebuilt when a particle has
-moved half the skin), boundary kinematics and health checks, in a jitted ``lax.scan``. Compile
+that fluid + boundary particles are close to each requested size. One "step" is a full time
+step: for the default symplectic integrator two rate evaluations and two neighbour-list
+updates (rebuilt when a particle has moved half the skin), for ``verlet`` one of each; plus
+boundary kinematics and health checks, in a jitted ``lax.scan``. Compile
 time is reported separately; the rate is the best of three timed scans after a warm-up.
 Device, versions and the machine load are recorded with the results.
 """
@@ -25,7 +27,7 @@ import jax
 import jax.numpy as jnp
 
 
-def flume_case(n_target: int, dtype: str):
+def flume_case(n_target: int, dtype: str, integrator: str = "symplectic"):
     import sphjax
 
     length, depth = 10.0, 0.4
@@ -38,7 +40,7 @@ def flume_case(n_target: int, dtype: str):
             "wavemaker": {"period": 1.2, "height": 0.05},
             "gauges": {"x": [2.0]},
             "run": {"t_end": 1.0, "output_dt": 0.1, "progress": False},
-            "solver": {"dtype": dtype},
+            "solver": {"dtype": dtype, "integrator": integrator},
         }
     )
 
@@ -76,6 +78,7 @@ def measure(case, seconds: float) -> dict:
         "n_fluid": setup.layout.n_fluid,
         "dp_m": case.tank.dp,
         "dtype": case.solver.dtype,
+        "integrator": case.solver.integrator,
         "steps": steps,
         "neighbor_capacity": int(nbrs.idx.shape[1]),
         "compile_time_s": compile_s,
@@ -93,20 +96,26 @@ def main(argv=None) -> int:
     ap.add_argument("--sizes", default="5000,20000,80000")
     ap.add_argument("--dtypes", default="float32,float64")
     ap.add_argument("--seconds", type=float, default=5.0, help="target length of a timed scan")
+    ap.add_argument("--integrators", default="symplectic,verlet")
     args = ap.parse_args(argv)
     import sphjax
 
     results = []
-    for dtype in args.dtypes.split(","):
-        for n in (int(s) for s in args.sizes.split(",")):
-            r = measure(flume_case(n, dtype), args.seconds)
-            results.append(r)
-            print(
-                f"{r['dtype']:8s} N = {r['n_particles']:6d}  "
-                f"{r['particle_steps_per_s']:.3e} particle-steps/s  "
-                f"({1e3 * r['seconds_per_step']:.2f} ms/step, compile {r['compile_time_s']:.1f} s)",
-                flush=True,
-            )
+    cases = [
+        (dtype, n, integ)
+        for dtype in args.dtypes.split(",")
+        for n in (int(s) for s in args.sizes.split(","))
+        for integ in args.integrators.split(",")
+    ]
+    for dtype, n, integ in cases:  # integrators side by side: same load for the comparison
+        r = measure(flume_case(n, dtype, integ), args.seconds)
+        results.append(r)
+        print(
+            f"{r['dtype']:8s} {r['integrator']:10s} N = {r['n_particles']:6d}  "
+            f"{r['particle_steps_per_s']:.3e} particle-steps/s  "
+            f"({1e3 * r['seconds_per_step']:.2f} ms/step, compile {r['compile_time_s']:.1f} s)",
+            flush=True,
+        )
     out = {
         "benchmark": "throughput",
         "device": str(jax.devices()[0]),

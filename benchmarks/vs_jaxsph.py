@@ -47,9 +47,12 @@ The case (what is matched)
 What is NOT the same (recorded in the JSON; the comparison is per step, so read it with
 these in mind)
 ---------------
-* Time integration: sphjax's symplectic predictor-corrector step evaluates the SPH rates
-  TWICE per step (half step and new time level) and updates the neighbour list twice;
+* Time integration: sphjax's default symplectic predictor-corrector step evaluates the SPH
+  rates TWICE per step (half step and new time level) and updates the neighbour list twice;
   JAX-SPH's ``si_euler`` (semi-implicit Euler) evaluates them ONCE and updates the list once.
+  ``ratio`` is for sphjax's default (symplectic); the same run also times sphjax with
+  ``solver.integrator = "verlet"`` (DualSPHysics' Verlet scheme, ONE evaluation and one list
+  update per step, as JAX-SPH): ``ratio_verlet`` (switch it off with ``--no-verlet``).
   ``rate_evaluations_per_step`` and the derived particle-rate-evaluations/s are reported.
   Each code keeps its own CFL time step (``dt`` is reported for both).
 * Physics per rate evaluation: sphjax = continuity + delta-SPH density diffusion (with the
@@ -100,12 +103,13 @@ LAYERS = 3
 H_FACTOR = 1.3
 SKIN_OVER_H = 0.3  # sphjax's default solver.neighbor_skin
 ALPHA = 0.01  # sphjax's default artificial viscosity
+RATE_EVALUATIONS = {"symplectic": 2, "verlet": 1}  # SPH rate evaluations per sphjax step
 
 
 # --------------------------------------------------------------------------- case
 
 
-def make_case(nz: int):
+def make_case(nz: int, integrator: str = "symplectic"):
     import sphjax
 
     dp = DEPTH / nz
@@ -126,12 +130,13 @@ def make_case(nz: int):
                 "dtype": "float32",
                 "neighbor_skin": SKIN_OVER_H,
                 "artificial_viscosity": ALPHA,
+                "integrator": integrator,
             },
         }
     )
 
 
-def choose_setup(n_target: int):
+def choose_setup(n_target: int, integrator: str = "symplectic"):
     """sphjax Setup of the still tank whose particle count is closest to ``n_target``."""
     from sphjax._simulate import prepare
 
@@ -143,7 +148,7 @@ def choose_setup(n_target: int):
         n = prepare(make_case(nz)).layout.n_particles
         if best is None or abs(n - n_target) < abs(best[1] - n_target):
             best = (nz, n)
-    return prepare(make_case(best[0]))
+    return prepare(make_case(best[0], integrator))
 
 
 def geometric_neighbours(position, is_fluid, radius):
@@ -243,9 +248,9 @@ class SphjaxTimer:
             "repeats": len(times),
             "scanned": True,
             "loop": "jax.lax.scan over sphjax Setup.step_fn (one jitted call)",
-            "integrator": "symplectic position-Verlet predictor-corrector (sphjax._integrator)",
-            "rate_evaluations_per_step": 2,
-            "neighbor_updates_per_step": 2,
+            "integrator": setup.case.solver.integrator,
+            "rate_evaluations_per_step": RATE_EVALUATIONS[setup.case.solver.integrator],
+            "neighbor_updates_per_step": RATE_EVALUATIONS[setup.case.solver.integrator],
             "neighbor_list": "jax-md cell list, Dense (N, K), mask_self, capacity_multiplier "
             f"{setup.case.solver.neighbor_capacity}",
             "neighbor_list_capacity_per_particle": capacity(self.nbrs),
@@ -414,6 +419,11 @@ def main(argv=None) -> int:
         action="store_true",
         help="skip the second JAX-SPH run with sphjax's Verlet skin",
     )
+    p.add_argument(
+        "--no-verlet",
+        action="store_true",
+        help="skip the second sphjax run with solver.integrator = 'verlet'",
+    )
     p.add_argument("--jaxsph-venv", type=Path, default=DEFAULT_VENV)
     args = p.parse_args(argv)
     n_target = args.n_target or (5000 if args.quick else 20000)
@@ -482,6 +492,14 @@ def main(argv=None) -> int:
 
     log("sphjax: compiling and warming up ...")
     sj_timer = SphjaxTimer(setup, steps, args.warmup_steps)
+    sj_verlet_timer = None
+    if not args.no_verlet:
+        log("sphjax (integrator = 'verlet'): compiling and warming up ...")
+        from sphjax._simulate import prepare
+
+        verlet_setup = prepare(setup.case.with_overrides({"solver.integrator": "verlet"}))
+        assert verlet_setup.layout.n_particles == n
+        sj_verlet_timer = SphjaxTimer(verlet_setup, steps, args.warmup_steps)
 
     remotes: dict[str, JaxsphRemote] = {}
     jx = jx_skin = None
@@ -518,6 +536,8 @@ def main(argv=None) -> int:
             remotes = {}
         try:
             timers = {"sphjax": sj_timer.timed, **{k: r.timed for k, r in remotes.items()}}
+            if sj_verlet_timer is not None:
+                timers["sphjax_verlet"] = sj_verlet_timer.timed
             names = list(timers)
             for i in range(args.repeats):  # interleaved rounds, order rotated each round
                 order = names[i % len(names) :] + names[: i % len(names)]
@@ -540,6 +560,10 @@ def main(argv=None) -> int:
     result["sphjax"] = sj
     result["sphjax_particle_steps_per_s"] = sj["particle_steps_per_s"]
     result["device"] = sj["device"]
+    sv = sj_verlet_timer.result() if sj_verlet_timer is not None else None
+    if sv is not None:
+        result["sphjax_verlet"] = sv
+        result["sphjax_verlet_particle_steps_per_s"] = sv["particle_steps_per_s"]
     if jx is not None:
         if jx["n_particles"] != n:
             raise RuntimeError(f"particle counts differ: {jx['n_particles']} vs {n}")
@@ -549,7 +573,12 @@ def main(argv=None) -> int:
         result["ratio_median"] = (
             sj["particle_steps_per_s_median"] / jx["particle_steps_per_s_median"]
         )
-        result["rate_evaluations_per_step"] = {"sphjax": 2, "jaxsph": 1}
+        if sv is not None:  # one rate evaluation per step in both codes
+            result["ratio_verlet"] = sv["particle_steps_per_s"] / jx["particle_steps_per_s"]
+            result["ratio_verlet_median"] = (
+                sv["particle_steps_per_s_median"] / jx["particle_steps_per_s_median"]
+            )
+        result["rate_evaluations_per_step"] = {"sphjax": 2, "sphjax_verlet": 1, "jaxsph": 1}
         result["sphjax_particle_rate_evals_per_s"] = 2 * sj["particle_steps_per_s"]
         result["jaxsph_particle_rate_evals_per_s"] = jx["particle_steps_per_s"]
         result["ratio_per_rate_evaluation"] = 2 * result["ratio"]
@@ -583,6 +612,8 @@ def main(argv=None) -> int:
 def print_table(r: dict) -> None:
     sj, jx, jk = r["sphjax"], r.get("jaxsph"), r.get("jaxsph_skin_matched")
     cols = [("sphjax", sj)]
+    if r.get("sphjax_verlet"):
+        cols.append(("sphjax verlet", r["sphjax_verlet"]))
     if jx:
         cols.append(("JAX-SPH", jx))
     if jk:
@@ -625,6 +656,11 @@ def print_table(r: dict) -> None:
             f"(median-based {r['ratio_median']:.3f}); per rate evaluation: "
             f"{r['ratio_per_rate_evaluation']:.3f}"
         )
+        if "ratio_verlet" in r:
+            print(
+                f"ratio sphjax (integrator verlet, one rate evaluation per step like JAX-SPH) "
+                f"/ JAX-SPH: {r['ratio_verlet']:.3f} (median-based {r['ratio_verlet_median']:.3f})"
+            )
         if "ratio_skin_matched" in r:
             print(f"ratio vs JAX-SPH with sphjax's skin: {r['ratio_skin_matched']:.3f}")
         if "python_loop_particle_steps_per_s" in jx:

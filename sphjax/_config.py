@@ -404,6 +404,9 @@ class Solver(_Section):
             at H/dp = 2 waves lose ~3 % of their height per wavelength, against ~10 % at 1.3.
         sound_speed_coefficient: c0 = coefficient * sqrt(g * depth) [-], in [3, 100].
         cfl: Courant number of the time step [-], in (0, 0.5].
+        integrator: time step, "symplectic" (SPHysics/DualSPHysics, two rate evaluations per
+            step, second order) or "verlet" (DualSPHysics' Verlet: one evaluation per step,
+            about twice as fast, with an Euler step every 40 steps).
         artificial_viscosity: Monaghan alpha [-], >= 0.
         laminar_viscosity: kinematic viscosity [m^2/s], >= 0.
         density_diffusion: delta-SPH coefficient delta [-], in [0, 1]; 0 = off.
@@ -424,6 +427,7 @@ class Solver(_Section):
     h_factor: float = _field("float", 1.6, _interval(1.0, 2.5))
     sound_speed_coefficient: float = _field("float", 10.0, _interval(3.0, 100.0))
     cfl: float = _field("float", 0.2, _interval(0.0, 0.5, lo_open=True))
+    integrator: str = _field("str", "symplectic", _one_of("symplectic", "verlet"))
     artificial_viscosity: float = _field("float", 0.01, _NON_NEGATIVE)
     laminar_viscosity: float = _field("float", 0.0, _NON_NEGATIVE, "m^2/s")
     density_diffusion: float = _field("float", 0.1, _FRACTION)

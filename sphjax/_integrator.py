@@ -44,6 +44,7 @@ STATUS_MESSAGES = {
         "step",
         "status",
         "fail_step",
+        "previous",
     ],
     meta_fields=[],
 )
@@ -56,7 +57,8 @@ class SPHState:
     this time level, cached for the next predictor; active (N,) bool: False for fluid particles
     that left the domain (parked in the graveyard); step: step count (time = step * dt);
     status: 0 ok, else the first failure code (see ``STATUS_MESSAGES``); fail_step: step at
-    which it failed (-1 if none).
+    which it failed (-1 if none); previous: (velocity, density) one step earlier, kept by the
+    Verlet scheme (None for the symplectic one).
     """
 
     position: jnp.ndarray
@@ -69,6 +71,7 @@ class SPHState:
     step: jnp.ndarray
     status: jnp.ndarray
     fail_step: jnp.ndarray
+    previous: tuple | None = None
 
     def replace(self, **kw) -> SPHState:
         return dataclasses.replace(self, **kw)
@@ -78,8 +81,17 @@ class _Flume:
     """What a time step needs of one layout: boundary kinematics, rates, escape, filter,
     health and the initial state (a plain closure holder, not a PyTree)."""
 
-    def __init__(self, layout: Layout, const: SPHConstants, search, max_dev: float, dtype):
+    def __init__(
+        self,
+        layout: Layout,
+        const: SPHConstants,
+        search,
+        max_dev: float,
+        dtype,
+        keep_previous=False,
+    ):
         self.const, self.search, self.dtype, self.max_dev = const, search, dtype, max_dev
+        self.keep_previous = keep_previous
         self.is_fluid = layout.kind == FLUID
         self.is_fluid_j = jnp.asarray(self.is_fluid)
         self.is_paddle = jnp.asarray(layout.kind == PADDLE)
@@ -165,6 +177,7 @@ class _Flume:
             step=jnp.zeros((), jnp.int32),
             status=jnp.zeros((), jnp.int32),
             fail_step=jnp.full((), -1, jnp.int32),
+            previous=(vel, rho) if self.keep_previous else None,
         )
 
     def refresh_fn(self, state: SPHState, nbrs) -> SPHState:
@@ -221,4 +234,58 @@ def symplectic(
     return f.init_fn, step_fn, f.refresh_fn
 
 
-__all__ = ["SPHState", "STATUS_MESSAGES", "symplectic"]
+def verlet(
+    layout: Layout,
+    const: SPHConstants,
+    dt: float,
+    search,
+    max_density_deviation: float = 0.3,
+    dtype=jnp.float32,
+    euler_every: int = 40,
+):
+    """Build ``(init_fn, step_fn, refresh_fn)``: the Verlet scheme of DualSPHysics.
+
+    One rate evaluation per step (half the work of :func:`symplectic`)::
+
+        v(n+1) = v(n-1) + 2 dt F(n);  rho(n+1) = rho(n-1) + 2 dt D(n)
+        r(n+1) = r(n) + dt (v(n) + drift(n)) + dt^2 / 2 F(n)
+
+    with the rates F, D, drift at level n, and every ``euler_every`` steps (and the first) an
+    Euler step v(n+1) = v(n) + dt F(n), rho(n+1) = rho(n) + dt D(n) that keeps the even and
+    odd steps from drifting apart (Monaghan 1994; DualSPHysics' ``VerletSteps`` = 40).
+    """
+    f = _Flume(layout, const, search, max_density_deviation, dtype, keep_previous=True)
+    dt = jnp.asarray(dt, dtype)
+
+    def step_fn(state: SPHState, nbrs, params: WavemakerParams):
+        t = state.step.astype(dtype) * dt
+        vel_prev, rho_prev = state.previous
+        euler = state.step % euler_every == 0
+        vel_base = jnp.where(euler, state.velocity, vel_prev)
+        rho_base = jnp.where(euler, state.density, rho_prev)
+        span = jnp.where(euler, dt, 2.0 * dt)
+        vel = vel_base + span * state.acceleration
+        rho = rho_base + span * state.density_rate
+        pos = (
+            state.position
+            + dt * (state.velocity + state.drift)
+            + (0.5 * dt * dt) * state.acceleration
+        )
+        pos, vel, rho = f.impose(pos, vel, rho, params, t + dt)
+        pos, vel, rho, active = f.park_escaped(pos, vel, rho, state.active)
+        nbrs = search.update(pos, nbrs)
+        step = state.step + 1
+        rho = f.filter_density(step, pos, rho, nbrs, active)
+        acc, drho, drift = f.rates(pos, vel, rho, nbrs, active)
+        status, fail_step = f.health(state, step, pos, vel, rho, active)
+        previous = (state.velocity, state.density)
+        new = SPHState(pos, vel, rho, acc, drho, drift, active, step, status, fail_step, previous)
+        return new, nbrs
+
+    return f.init_fn, step_fn, f.refresh_fn
+
+
+INTEGRATORS = {"symplectic": symplectic, "verlet": verlet}
+
+
+__all__ = ["INTEGRATORS", "SPHState", "STATUS_MESSAGES", "symplectic", "verlet"]

@@ -19,7 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._geometry import Layout, build_layout
-from ._integrator import OK, STATUS_MESSAGES, SPHState, symplectic
+from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
 from ._observe import make_observer
 from ._physics import SPHConstants, constants_from_case, stable_time_step
@@ -103,7 +103,7 @@ def prepare(case, max_stroke: float | None = None, min_period: float | None = No
     search = make_neighbor_search(
         layout.box_lo, layout.box_size, const.support, skin, case.solver.neighbor_capacity
     )
-    init_fn, step_fn, refresh_fn = symplectic(
+    init_fn, step_fn, refresh_fn = INTEGRATORS[case.solver.integrator](
         layout, const, dt, search, case.solver.max_density_deviation, dtype
     )
     observe = make_observer(

@@ -86,8 +86,9 @@ def test_runs_sharing_a_setup_compile_once():
         {"kernel": "cubic", "h_factor": 1.3},
         {"shepard_every": 10, "density_diffusion": 0.0},
         {"xsph": 0.5, "laminar_viscosity": 1e-4},
+        {"integrator": "verlet"},
     ],
-    ids=["cubic", "shepard", "xsph+laminar"],
+    ids=["cubic", "shepard", "xsph+laminar", "verlet"],
 )
 def test_solver_options_keep_a_still_tank_hydrostatic(solver):
     result = simulate(prepare(_case(solver=solver)))
@@ -100,6 +101,24 @@ def test_solver_options_keep_a_still_tank_hydrostatic(solver):
     speed = np.linalg.norm(np.asarray(result.state.velocity)[:n], axis=1)
     assert np.sqrt(np.mean(speed**2)) < 0.02 * math.sqrt(9.81 * 0.2)
     assert speed.max() < 0.1 * math.sqrt(9.81 * 0.2)
+
+
+def test_verlet_and_symplectic_make_the_same_waves():
+    """DualSPHysics' Verlet scheme (one rate evaluation per step) against the symplectic one:
+    the gauge records of a small flume agree to 5 % of the wave amplitude over 2.4 s."""
+    records = {}
+    for integrator in ("symplectic", "verlet"):
+        case = _case(
+            tank={"length": 1.6},
+            wavemaker={"period": 0.8, "stroke": 0.03, "ramp_periods": 1.0},
+            gauges={"x": [0.4, 0.8]},
+            run={"t_end": 2.4, "output_dt": 0.02},
+            solver={"integrator": integrator},
+        )
+        records[integrator] = simulate(prepare(case)).records["eta"]
+    amplitude = np.abs(records["symplectic"]).max()
+    assert amplitude > 0.01  # real waves: H about 0.03 m
+    np.testing.assert_allclose(records["verlet"], records["symplectic"], atol=0.05 * amplitude)
 
 
 def test_snapshots_are_written(tmp_path):

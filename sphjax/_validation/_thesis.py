@@ -204,9 +204,10 @@ class Evidence:
         late = self.late(x)
         if late:
             return (
-                f"the fronts of case(s) {late} (at the group speed, after the ramp) reach "
-                f"{x:g} m only after {self.t_end:g} s: those records hold only the small "
-                "forerunners, so the ranking there is not a ranking of the wave trains"
+                f"by linear theory (group speed, after the ramp) the wave trains of case(s) "
+                f"{late} reach {x:g} m only after {self.t_end:g} s: the station records "
+                "forerunners and broken bores (which outrun the linear group speed), not the "
+                "steady trains, so the ranking there is not a ranking of the generated waves"
             )
         g = self.station(x)
         i = next((i for i, c in enumerate(expected) if got[i] != c), None)
