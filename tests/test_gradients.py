@@ -170,3 +170,17 @@ def test_calibration_on_a_tiny_flume_recovers_a_planted_stroke():
     )
     np.testing.assert_allclose(both.stroke, planted, rtol=0.02)
     assert both.history.sizes["member"] == 2
+
+
+@pytest.mark.slow
+def test_verlet_gradient_matches_finite_differences():
+    """The same derivative through DualSPHysics' Verlet scheme (measured: reverse 0.7187,
+    forward 0.7187, central differences 0.7159)."""
+    ro = make_rollout(small_case(integrator="verlet"))
+    f = jax.jit(lambda s: _h_of(ro, s, PERIOD))
+    rev = float(jax.grad(f)(STROKE))
+    _, fwd = jax.jvp(f, (STROKE,), (1.0,))
+    eps = 3e-4
+    fd = (float(f(STROKE + eps)) - float(f(STROKE - eps))) / (2 * eps)
+    assert float(fwd) == pytest.approx(rev, rel=1e-6)
+    assert rev == pytest.approx(fd, rel=0.05)
