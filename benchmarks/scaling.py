@@ -33,7 +33,8 @@ sized for the largest stroke, is the same for every B). Compiles are counted and
                     ``sequential_compile_time_s`` are the sums of the runs' attributes.
   vmapped_time_s    the kernel alone: best of ``--repeats`` jitted ``lax.scan`` of
                     ``--vmapped-steps`` steps of ``jax.vmap(setup.step_fn)`` over the B members
-                    of the sweep's set-up (``prepare(case, max_stroke=S0, min_period=T)``),
+                    of the sweep's set-up (``prepare(case, max_stroke=S0, min_period=T,
+                    batch_axis=...)``: one neighbour-rebuild decision for the batch),
                     compiled ahead of time and warmed up; ``separate_time_s`` is B x the same
                     for one member, ``separate_unbatched_time_s`` B x one member's scan without
                     vmap (what each ``run`` executes).
@@ -143,9 +144,12 @@ class CompileMeter:
 
 def batched_step_time(setup, strokes, steps: int, repeats: int, batched: bool = True) -> dict:
     """Best time of a jitted ``lax.scan`` of ``steps`` vmapped steps over len(strokes) members
-    of one static set-up (what a sweep's chunk runs), compiled ahead of time, after a warm-up.
+    of one static set-up (what a sweep's chunk runs; ``setup`` prepared with
+    ``batch_axis=MEMBER_AXIS``), compiled ahead of time, after a warm-up.
     ``batched=False``: one member (strokes[0]) without vmap (what ``run``'s chunk runs)."""
     import jax.numpy as jnp
+
+    from sphjax._sweep import MEMBER_AXIS
 
     b = len(strokes)
     dtype = setup.dtype
@@ -155,7 +159,7 @@ def batched_step_time(setup, strokes, steps: int, repeats: int, batched: bool = 
         params = params._replace(stroke=jnp.asarray(strokes, dtype))
         nbrs = jax.tree.map(lambda a: jnp.broadcast_to(a, (b,) + a.shape), nbrs1)
         state = jax.jit(jax.vmap(setup.init_fn))(nbrs, params)
-        step = jax.vmap(setup.step_fn)
+        step = jax.vmap(setup.step_fn, axis_name=MEMBER_AXIS)
     else:
         params = setup.params._replace(stroke=jnp.asarray(strokes[0], dtype))
         nbrs = nbrs1
@@ -201,10 +205,14 @@ def sweep_scaling(n, dtype, t_end, batches, repeats, kernel_steps) -> dict:
         return sphjax.sweep(case, period=[period], stroke=strokes(b), progress=False)
 
     # The sweep's static set-up (largest stroke S0, period T) for the vmapped-step timings.
+    from sphjax._sweep import MEMBER_AXIS
+
     setup = prepare(case, max_stroke=s0, min_period=period)
+    # The sweep's own set-up for the vmapped kernels: one neighbour-rebuild decision per batch.
+    batch_setup = prepare(case, max_stroke=s0, min_period=period, batch_axis=MEMBER_AXIS)
     n_particles = setup.layout.n_particles
     n_steps = setup.n_outputs * setup.steps_per_output
-    kernel1 = batched_step_time(setup, strokes(1), kernel_steps, repeats)
+    kernel1 = batched_step_time(batch_setup, strokes(1), kernel_steps, repeats)
     plain = batched_step_time(setup, strokes(1), kernel_steps, repeats, batched=False)
     print(
         f"sweep set-up: N = {n_particles}, {n_steps} steps (t_end = {t_end} s); one member: "
@@ -230,7 +238,9 @@ def sweep_scaling(n, dtype, t_end, batches, repeats, kernel_steps) -> dict:
             seq_attr_wall += float(run_ds.attrs["wall_time_s"])
             seq_attr_compile += float(run_ds.attrs["compile_time_s"])
             seq_realloc += int(run_ds.attrs["neighbor_reallocations"])
-        kernel = kernel1 if b == 1 else batched_step_time(setup, strokes(b), kernel_steps, repeats)
+        kernel = (
+            kernel1 if b == 1 else batched_step_time(batch_setup, strokes(b), kernel_steps, repeats)
+        )
 
         def net(t):
             return t["wall_s"] - t["backend_compile_s"] - t["trace_lower_s"]

@@ -17,6 +17,12 @@ class NeighborSearch(NamedTuple):
     allocate(position, extra_capacity=0) -> list (not jittable; sizes the buffers);
     update(position, nbrs) -> list (jittable; rebuilds only when a particle moved more than
     half the skin since the last build). ``cutoff`` [m] includes the skin.
+
+    Under ``jax.vmap`` a per-member rebuild decision becomes a select that computes the rebuild
+    for every member at every step; a search made with ``batch_axis`` (the vmap's
+    ``axis_name``) decides once for the whole batch (rebuild all members when any one needs
+    it), so the rebuild runs only at the rare steps that need it. Such a search can only be
+    used inside ``jax.vmap(..., axis_name=batch_axis)``.
     """
 
     allocate: Any
@@ -26,9 +32,21 @@ class NeighborSearch(NamedTuple):
 
 
 def make_neighbor_search(
-    box_lo, box_size, r_cutoff: float, skin: float, capacity_multiplier: float
+    box_lo,
+    box_size,
+    r_cutoff: float,
+    skin: float,
+    capacity_multiplier: float,
+    batch_axis: str | None = None,
 ) -> NeighborSearch:
-    """Dense jax-md neighbour list for interactions within ``r_cutoff`` [m], skin ``skin`` [m]."""
+    """Dense jax-md neighbour list for interactions within ``r_cutoff`` [m], skin ``skin`` [m].
+
+    batch_axis: name of the vmapped axis over which the rebuild is decided jointly (see
+    :class:`NeighborSearch`); None for a single run.
+    """
+    import dataclasses
+
+    import jax
     import jax.numpy as jnp
     from jax_md import partition, space
 
@@ -48,7 +66,20 @@ def make_neighbor_search(
         return fns.allocate(shifted, extra_capacity=extra_capacity)
 
     def update(position, nbrs):
-        return fns.update(position - jnp.asarray(origin, position.dtype), nbrs)
+        shifted = position - jnp.asarray(origin, position.dtype)
+        if batch_axis is None:
+            return fns.update(shifted, nbrs)
+        # jax-md rebuilds when a particle moved more than half the skin (dr_threshold / 2).
+        moved = jnp.sum((shifted - nbrs.reference_position) ** 2, axis=-1) > (0.5 * skin) ** 2
+        any_member = jax.lax.psum(jnp.any(moved).astype(jnp.int32), batch_axis) > 0
+
+        def rebuild(nb):
+            stale = dataclasses.replace(
+                nb, reference_position=jnp.full_like(nb.reference_position, jnp.inf)
+            )
+            return fns.update(shifted, stale)
+
+        return jax.lax.cond(any_member, rebuild, lambda nb: nb, nbrs)
 
     return NeighborSearch(allocate, update, r_cutoff + skin, origin)
 

@@ -73,12 +73,19 @@ def default_params(case, dtype=None) -> WavemakerParams:
     return WavemakerParams.create(stroke, period, wm.phase, wm.ramp_periods, dtype)
 
 
-def prepare(case, max_stroke: float | None = None, min_period: float | None = None) -> Setup:
+def prepare(
+    case,
+    max_stroke: float | None = None,
+    min_period: float | None = None,
+    batch_axis: str | None = None,
+) -> Setup:
     """Resolve ``case`` into a ``Setup``.
 
     max_stroke [m], min_period [s]: the largest stroke and shortest period the run (or a sweep
     or calibration sharing this set-up) will use; they size the paddle's room to move and the
     flow-speed allowance of the time step. Default: the case's own.
+    batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
+    (sweeps): the neighbour rebuild is then decided once per batch (``_neighbors``).
     """
     dtype = resolve_dtype(case.solver.dtype)
     const = constants_from_case(case)
@@ -101,7 +108,12 @@ def prepare(case, max_stroke: float | None = None, min_period: float | None = No
         cutoff=const.support + skin,
     )
     search = make_neighbor_search(
-        layout.box_lo, layout.box_size, const.support, skin, case.solver.neighbor_capacity
+        layout.box_lo,
+        layout.box_size,
+        const.support,
+        skin,
+        case.solver.neighbor_capacity,
+        batch_axis=batch_axis,
     )
     init_fn, step_fn, refresh_fn = INTEGRATORS[case.solver.integrator](
         layout, const, dt, search, case.solver.max_density_deviation, dtype

@@ -120,6 +120,9 @@ def _members(case: Case, period, stroke, height):
 # --------------------------------------------------------------------------- the vmapped run
 
 
+MEMBER_AXIS = "member"  # the vmapped axis of a sweep (neighbour rebuilds decided over it)
+
+
 def _batch_params(case: Case, periods, strokes, dtype) -> WavemakerParams:
     wm = case.wavemaker
     n = len(periods)
@@ -144,7 +147,7 @@ def _force_rebuild(search):
         )
         return search.update(position, stale)
 
-    return jax.jit(jax.vmap(rebuild, in_axes=(0, None)))
+    return jax.jit(jax.vmap(rebuild, in_axes=(0, None), axis_name=MEMBER_AXIS))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -166,10 +169,10 @@ def _program(case: Case, max_stroke: float, min_period: float) -> _Program:
     key = (case.to_json(resolved=False), float(max_stroke), float(min_period))
     prog = _PROGRAMS.pop(key, None)
     if prog is None:
-        setup = prepare(case, max_stroke=max_stroke, min_period=min_period)
+        setup = prepare(case, max_stroke=max_stroke, min_period=min_period, batch_axis=MEMBER_AXIS)
         dtype, size = setup.dtype, _chunk_size(setup, None)
         fns = (
-            jax.jit(jax.vmap(make_chunk(setup, size))),
+            jax.jit(jax.vmap(make_chunk(setup, size), axis_name=MEMBER_AXIS)),
             jax.jit(jax.vmap(setup.init_fn)),
             jax.jit(jax.vmap(setup.refresh_fn)),
             jax.jit(jax.vmap(lambda s, p: setup.observe(s, p, jnp.zeros((), dtype)))),
