@@ -78,7 +78,7 @@ def test_breaking_measures_detect_an_overhang():
         "u": np.zeros(len(x) + jx.size),
         "active": np.ones(len(x) + jx.size, bool),
     }
-    m = _beach.breaking_measures(snap, slope, dp)
+    m = _beach.breaking_measures(snap, slope, dp, height=0.1)
     assert m["overturn"] == pytest.approx(0.12, abs=1.01 * dp)  # 6 columns, +-1 from binning
     assert m["crest_ratio"] == 0.0
     assert _beach.classify(m["overturn"], 0.0, 0.1, dp) == "plunging"

@@ -7,17 +7,18 @@ with the surf similarity xi0 = s / sqrt(H0 / L0), H0 the deep-water height (H ov
 shoaling coefficient).
 
 The breaker type observed in the run comes from two measured quantities, taken from particle
-snapshots every T / 30 seaward of the still-water shoreline (where the still-water depth is at
-least 2 dp):
+snapshots every T / 30 where the still-water depth is at least H / 2 (seaward of the swash
+zone), more than 0.5 m from the paddle and from the end wall:
 
 - overturn length J: in columns of width dp, fluid lying above an air gap taller than 3 dp
-  (with at least two particles above it) marks an overhanging crest; J is the horizontal
+  (with at least two particles above it, the gap above z = -H/2 so that voids deep in the
+  disordered fluid do not count) marks an overhanging crest; J is the horizontal
   extent of the longest run of such columns, its largest value over the run;
-- crest speed ratio B: the horizontal speed of the highest particle of each column over the
+- crest speed ratio B: the shoreward speed of the highest particle of each column over the
   local shallow-water wave speed sqrt(g h), h the local water depth; its largest value.
 
-Observed type: **plunging** if J >= max(3 dp, 0.2 H) (a jet overturns ahead of the crest by at
-least a fifth of the wave height); otherwise **spilling** if B >= 1 (the crest outruns the wave
+Observed type: **plunging** if J >= max(3 dp, 0.5 H) (a jet overturns ahead of the crest by at
+least half the wave height); otherwise **spilling** if B >= 1 (the crest outruns the wave
 and breaks without a jet); otherwise **surging** (no breaking before the shoreline).
 """
 
@@ -48,8 +49,9 @@ BEACHES = (  # (slope, paddle amplitude [m], the thesis's type)
     ("1:15", 1 / 15, 0.1, "plunging"),
     ("1:8", 1 / 8, 0.05, "surging"),
 )
-SETTINGS = {"quick": {"dp": 0.04, "t_end": 8.0}, "full": {"dp": 0.01, "t_end": 10.0}}
+SETTINGS = {"quick": {"dp": 0.04, "t_end": 8.0}, "full": {"dp": 0.01, "t_end": 8.0}}
 SOLVER = {"artificial_viscosity": 0.05}
+PADDLE_ZONE, WALL_ZONE = 0.5, 0.5  # [m] left out of the breaking measures
 
 
 def build_case(label: str, slope: float, amplitude: float, mode: str) -> Case:
@@ -101,12 +103,17 @@ def bed_z(x, slope):
     return -DEPTH + slope * np.maximum(np.asarray(x) - FLAT, 0.0)
 
 
-def breaking_measures(snap, slope: float, dp: float) -> dict:
-    """Overturn length J [m] and crest speed ratio B [-] of one snapshot (see module doc)."""
+def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
+    """Overturn length J [m] and crest speed ratio B [-] of one snapshot (see module doc);
+    height: the generated wave height H [m] (air gaps count above z = -H/2 only)."""
     active = snap["active"].astype(bool)
     x, z, u = snap["x"][active], snap["z"][active], snap["u"][active]
     x_shore = FLAT + DEPTH / slope  # still-water shoreline
-    keep = x < min(x_shore - 2 * dp / slope, FLAT + SLOPE_LENGTH)
+    # Between the paddle's zone and the shoreline (or the end wall, where waves run up the
+    # wall rather than break: WALL_ZONE is left out).
+    # Only where the still-water depth is at least H/2 (the swash zone left out).
+    x_deep = x_shore - 0.5 * height / slope
+    keep = (x > PADDLE_ZONE) & (x < min(x_deep, FLAT + SLOPE_LENGTH - WALL_ZONE))
     x, z, u = x[keep], z[keep], u[keep]
     col = np.floor(x / dp).astype(int)
     order = np.lexsort((z, col))
@@ -117,10 +124,10 @@ def breaking_measures(snap, slope: float, dp: float) -> dict:
     for a, b in zip(starts, ends, strict=True):
         zc = z[a:b]
         gaps = np.diff(zc)
-        big = np.flatnonzero(gaps > 3 * dp)
+        big = np.flatnonzero((gaps > 3 * dp) & (zc[:-1] > -0.5 * height))
         overhang.append(bool(len(big)) and (b - a) - (big[-1] + 1) >= 2)
         h = zc[-1] - float(bed_z(x[b - 1], slope))
-        ratios.append(abs(u[b - 1]) / math.sqrt(GRAVITY * max(h, dp)) if h > 2 * dp else 0.0)
+        ratios.append(max(u[b - 1], 0.0) / math.sqrt(GRAVITY * max(h, dp)) if h > 2 * dp else 0.0)
         cols.append(col[a])
     # Longest run of adjacent overhanging columns.
     best = run = 0
@@ -134,7 +141,7 @@ def breaking_measures(snap, slope: float, dp: float) -> dict:
 
 def classify(overturn: float, crest_ratio: float, height: float, dp: float) -> str:
     """The observed breaker type from J [m] and B [-] (module doc)."""
-    if overturn >= max(3 * dp, 0.2 * height):
+    if overturn >= max(3 * dp, 0.5 * height):
         return "plunging"
     return "spilling" if crest_ratio >= 1.0 else "surging"
 
@@ -148,7 +155,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
             f"Depth {DEPTH:g} m, T = {PERIOD:g} s, {FLAT:g} m flat then {SLOPE_LENGTH:g} m of "
             f"slope; dp = {dp:g} m; artificial viscosity {SOLVER['artificial_viscosity']:g}. "
             "Observed type from the overturn length J and the crest speed ratio B "
-            "(plunging: J >= max(3 dp, 0.2 H); spilling: B >= 1; else surging)."
+            "(plunging: J >= max(3 dp, 0.5 H); spilling: B >= 1; else surging)."
         ),
     )
     rows, wall, plt = [], 0.0, pyplot()
@@ -162,7 +169,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
             snapshots_to_dataset(result),
             Path(out) / f"beach_{label.replace(':', '_')}_snapshots.nc",
         )
-        measures = [breaking_measures(s, slope, dp) for s in result.snapshots]
+        measures = [breaking_measures(s, slope, dp, pred["height"]) for s in result.snapshots]
         overturn = np.array([m["overturn"] for m in measures])
         ratio = np.array([m["crest_ratio"] for m in measures])
         observed = classify(float(overturn.max()), float(ratio.max()), pred["height"], dp)
