@@ -159,6 +159,19 @@ class _Flume:
         fail_step = jnp.where(first, step, state.fail_step).astype(jnp.int32)
         return status, fail_step
 
+    def finish_step(self, state: SPHState, pos, vel, rho, nbrs, params, t_new, previous=None):
+        """The common end of a step at time t_new [s]: boundaries imposed, escaped particles
+        parked, list updated, density filtered, rates cached, health checked."""
+        pos, vel, rho = self.impose(pos, vel, rho, params, t_new)
+        pos, vel, rho, active = self.park_escaped(pos, vel, rho, state.active)
+        nbrs = self.search.update(pos, nbrs)
+        step = state.step + 1
+        rho = self.filter_density(step, pos, rho, nbrs, active)
+        acc, drho, drift = self.rates(pos, vel, rho, nbrs, active)
+        status, fail_step = self.health(state, step, pos, vel, rho, active)
+        new = SPHState(pos, vel, rho, acc, drho, drift, active, step, status, fail_step, previous)
+        return new, nbrs
+
     def init_fn(self, nbrs, params: WavemakerParams) -> SPHState:
         zero_t = jnp.zeros((), self.dtype)
         pos, vel, rho = self.impose(
@@ -221,15 +234,7 @@ def symplectic(
         pos = state.position + dt * (0.5 * (vel + state.velocity) + drift_h)
         eps = -(drho_h / rho_h) * dt
         rho = state.density * (2.0 - eps) / (2.0 + eps)
-        pos, vel, rho = f.impose(pos, vel, rho, params, t + dt)
-        pos, vel, rho, active = f.park_escaped(pos, vel, rho, state.active)
-        nbrs = search.update(pos, nbrs)
-        step = state.step + 1
-        rho = f.filter_density(step, pos, rho, nbrs, active)
-        acc, drho, drift = f.rates(pos, vel, rho, nbrs, active)
-        status, fail_step = f.health(state, step, pos, vel, rho, active)
-        new = SPHState(pos, vel, rho, acc, drho, drift, active, step, status, fail_step)
-        return new, nbrs
+        return f.finish_step(state, pos, vel, rho, nbrs, params, t + dt)
 
     return f.init_fn, step_fn, f.refresh_fn
 
@@ -271,16 +276,8 @@ def verlet(
             + dt * (state.velocity + state.drift)
             + (0.5 * dt * dt) * state.acceleration
         )
-        pos, vel, rho = f.impose(pos, vel, rho, params, t + dt)
-        pos, vel, rho, active = f.park_escaped(pos, vel, rho, state.active)
-        nbrs = search.update(pos, nbrs)
-        step = state.step + 1
-        rho = f.filter_density(step, pos, rho, nbrs, active)
-        acc, drho, drift = f.rates(pos, vel, rho, nbrs, active)
-        status, fail_step = f.health(state, step, pos, vel, rho, active)
         previous = (state.velocity, state.density)
-        new = SPHState(pos, vel, rho, acc, drho, drift, active, step, status, fail_step, previous)
-        return new, nbrs
+        return f.finish_step(state, pos, vel, rho, nbrs, params, t + dt, previous)
 
     return f.init_fn, step_fn, f.refresh_fn
 

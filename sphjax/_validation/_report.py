@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import platform
 import time
 from pathlib import Path
 from typing import Any
@@ -138,18 +137,9 @@ def _checks_table(checks: list[Check]) -> str:
 
 
 def _environment() -> dict:
-    import jax
+    from .._output import _versions
 
-    from .. import __version__
-
-    return {
-        "sphjax_version": __version__,
-        "jax_version": jax.__version__,
-        "device": str(jax.devices()[0].device_kind),
-        "platform": jax.default_backend(),
-        "python_version": platform.python_version(),
-        "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-    }
+    return {**_versions(), "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 
 
 def summary_dict(reports: list[CaseReport], mode: str, command: str) -> dict:
