@@ -45,7 +45,6 @@ import argparse
 import json
 import math
 import os
-import platform
 import resource
 import subprocess
 import sys
@@ -77,16 +76,11 @@ def _current_rss_kib() -> int | None:
 
 
 def _environment() -> dict:
-    import jax
-
-    import sphjax
+    """The shared provenance (the device is recorded per worker) and the XLA environment."""
+    from _common import environment
 
     return {
-        "jax_version": jax.__version__,
-        "sphjax_version": sphjax.__version__,
-        "python": platform.python_version(),
-        "cpu_count": os.cpu_count(),
-        "load_average": os.getloadavg(),
+        **environment(device=False),
         "env": {
             k: os.environ[k]
             for k in (
@@ -487,8 +481,9 @@ def main(argv=None) -> int:
         "results": results,
     }
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(out, f, indent=2)
+        from _common import write_json
+
+        write_json(args.json, out)
     return 0
 
 

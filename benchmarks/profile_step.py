@@ -19,9 +19,6 @@ Seconds per call and the share of a step are printed and written to JSON with th
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import platform
 import sys
 import time
 from pathlib import Path
@@ -30,6 +27,7 @@ import jax
 import jax.numpy as jnp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import environment, write_json  # noqa: E402
 from throughput import flume_case  # noqa: E402
 
 
@@ -58,7 +56,6 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
 
-    import sphjax
     from sphjax._physics import compute_rates
     from sphjax._simulate import prepare
 
@@ -118,16 +115,10 @@ def main(argv=None) -> int:
         "seconds_per_call": stages,
         "share_of_step": {k: v / stages["step"] for k, v in stages.items()},
         "particle_steps_per_s": n / stages["step"],
-        "device": str(jax.devices()[0]),
-        "platform": jax.default_backend(),
-        "jax_version": jax.__version__,
-        "sphjax_version": sphjax.__version__,
-        "python": platform.python_version(),
-        "cpu_count": os.cpu_count(),
-        "load_average": os.getloadavg(),
+        **environment(),
     }
     if args.json:
-        args.json.write_text(json.dumps(out, indent=2) + "\n")
+        write_json(args.json, out)
     return 0
 
 

@@ -50,10 +50,8 @@ arithmetic); on a GPU the batch fills the device.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
-import platform
 import sys
 import time
 
@@ -63,6 +61,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
 import jax  # noqa: E402
+from _common import environment, write_json  # noqa: E402
 from throughput import flume_case, measure  # noqa: E402
 
 
@@ -366,7 +365,6 @@ def main(argv=None) -> int:
     if args.quick:
         args.sizes, args.seconds, args.batches = "1000,2000,4000", 0.3, "1,2"
         args.sweep_n, args.sweep_t_end, args.repeats, args.vmapped_steps = 1000, 0.2, 1, 100
-    import sphjax
 
     load_start = os.getloadavg()
     sizes = sweeps = None
@@ -384,15 +382,9 @@ def main(argv=None) -> int:
     print_tables(sizes, sweeps)
     out = {
         "benchmark": "scaling",
-        "device": str(jax.devices()[0]),
-        "platform": jax.default_backend(),
+        **environment(),
         "n_devices": jax.local_device_count(),
-        "jax_version": jax.__version__,
-        "sphjax_version": sphjax.__version__,
-        "python": platform.python_version(),
-        "cpu_count": os.cpu_count(),
         "load_average_start": load_start,
-        "load_average": os.getloadavg(),
         "config": {
             "sizes": args.sizes,
             "seconds": args.seconds,
@@ -408,8 +400,7 @@ def main(argv=None) -> int:
         "sweep_scaling": sweeps,
     }
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(out, f, indent=2)
+        write_json(args.json, out)
     return 0
 
 

@@ -17,14 +17,12 @@ Device, versions and the machine load are recorded with the results.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import os
-import platform
 import time
 
 import jax
 import jax.numpy as jnp
+from _common import environment, write_json
 
 
 def flume_case(n_target: int, dtype: str, integrator: str = "symplectic"):
@@ -98,7 +96,6 @@ def main(argv=None) -> int:
     ap.add_argument("--seconds", type=float, default=5.0, help="target length of a timed scan")
     ap.add_argument("--integrators", default="symplectic,verlet")
     args = ap.parse_args(argv)
-    import sphjax
 
     results = []
     cases = [
@@ -116,20 +113,9 @@ def main(argv=None) -> int:
             f"({1e3 * r['seconds_per_step']:.2f} ms/step, compile {r['compile_time_s']:.1f} s)",
             flush=True,
         )
-    out = {
-        "benchmark": "throughput",
-        "device": str(jax.devices()[0]),
-        "platform": jax.default_backend(),
-        "jax_version": jax.__version__,
-        "sphjax_version": sphjax.__version__,
-        "python": platform.python_version(),
-        "cpu_count": os.cpu_count(),
-        "load_average": os.getloadavg(),
-        "results": results,
-    }
+    out = {"benchmark": "throughput", **environment(), "results": results}
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(out, f, indent=2)
+        write_json(args.json, out)
     return 0
 
 
