@@ -36,15 +36,20 @@ def first_harmonic(t, y, period, weights=None):
     return xp.hypot(coef[0], coef[1]), xp.arctan2(-coef[1], coef[0]), coef[2]
 
 
-def zero_crossing_height(t, y) -> float:
-    """Mean height [m] of the zero-up-crossing waves of ``y`` (about its mean), NaN if none."""
-    t, y = np.asarray(t, float), np.asarray(y, float)
+def zero_crossing_heights(y) -> np.ndarray:
+    """Heights [m] (crest minus trough) of the zero-up-crossing waves of ``y`` about its mean."""
+    y = np.asarray(y, float)
     y = y - y.mean()
     up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
-    heights = [
-        y[a : b + 1].max() - y[a : b + 1].min() for a, b in zip(up[:-1], up[1:], strict=True)
-    ]
-    return float(np.mean(heights)) if heights else float("nan")
+    return np.array(
+        [y[a : b + 1].max() - y[a : b + 1].min() for a, b in zip(up[:-1], up[1:], strict=True)]
+    )
+
+
+def zero_crossing_height(t, y) -> float:
+    """Mean height [m] of the zero-up-crossing waves of ``y`` (about its mean), NaN if none."""
+    heights = zero_crossing_heights(y)
+    return float(np.mean(heights)) if len(heights) else float("nan")
 
 
 def steady_window(config: dict, gauge_x: float, t_end: float | None = None) -> tuple[float, float]:

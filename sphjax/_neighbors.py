@@ -16,7 +16,8 @@ class NeighborSearch(NamedTuple):
 
     allocate(position, extra_capacity=0) -> list (not jittable; sizes the buffers);
     update(position, nbrs) -> list (jittable; rebuilds only when a particle moved more than
-    half the skin since the last build). ``cutoff`` [m] includes the skin.
+    half the skin since the last build); rebuild(position, nbrs) -> list rebuilt now, with the
+    capacities and error flags of ``nbrs`` (jittable). ``cutoff`` [m] includes the skin.
 
     Under ``jax.vmap`` a per-member rebuild decision becomes a select that computes the rebuild
     for every member at every step; a search made with ``batch_axis`` (the vmap's
@@ -27,6 +28,7 @@ class NeighborSearch(NamedTuple):
 
     allocate: Any
     update: Any
+    rebuild: Any
     cutoff: float
     origin: np.ndarray
 
@@ -65,6 +67,13 @@ def make_neighbor_search(
         shifted = position - jnp.asarray(origin, position.dtype)
         return fns.allocate(shifted, extra_capacity=extra_capacity)
 
+    def rebuild(position, nbrs):
+        # An infinitely distant reference position makes jax-md's own check rebuild the list.
+        stale = dataclasses.replace(
+            nbrs, reference_position=jnp.full_like(nbrs.reference_position, jnp.inf)
+        )
+        return fns.update(position - jnp.asarray(origin, position.dtype), stale)
+
     def update(position, nbrs):
         shifted = position - jnp.asarray(origin, position.dtype)
         if batch_axis is None:
@@ -72,16 +81,9 @@ def make_neighbor_search(
         # jax-md rebuilds when a particle moved more than half the skin (dr_threshold / 2).
         moved = jnp.sum((shifted - nbrs.reference_position) ** 2, axis=-1) > (0.5 * skin) ** 2
         any_member = jax.lax.psum(jnp.any(moved).astype(jnp.int32), batch_axis) > 0
+        return jax.lax.cond(any_member, lambda nb: rebuild(position, nb), lambda nb: nb, nbrs)
 
-        def rebuild(nb):
-            stale = dataclasses.replace(
-                nb, reference_position=jnp.full_like(nb.reference_position, jnp.inf)
-            )
-            return fns.update(shifted, stale)
-
-        return jax.lax.cond(any_member, rebuild, lambda nb: nb, nbrs)
-
-    return NeighborSearch(allocate, update, r_cutoff + skin, origin)
+    return NeighborSearch(allocate, update, rebuild, r_cutoff + skin, origin)
 
 
 def did_overflow(nbrs) -> Any:

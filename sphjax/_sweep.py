@@ -139,15 +139,14 @@ def _force_rebuild(search):
     from its own positions with the template's (shared, static) capacities."""
 
     def rebuild(position, template):
-        # An infinitely distant reference position forces the rebuild; errors start clear.
-        stale = dataclasses.replace(
+        # The template's errors start clear: only this member's rebuild may flag an overflow.
+        clear = dataclasses.replace(
             template,
-            reference_position=jnp.full_like(template.reference_position, jnp.inf),
             error=dataclasses.replace(template.error, code=jnp.zeros_like(template.error.code)),
         )
-        return search.update(position, stale)
+        return search.rebuild(position, clear)
 
-    return jax.jit(jax.vmap(rebuild, in_axes=(0, None), axis_name=MEMBER_AXIS))
+    return jax.jit(jax.vmap(rebuild, in_axes=(0, None)))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._analysis import zero_crossing_heights
 from .._config import load_case
 from .._simulate import default_params, prepare
 from .._theory import breaking_checks, group_speed, piston_height
@@ -49,16 +50,12 @@ def load_cases(mode: str):
 
 
 def wave_heights(ds) -> np.ndarray:
-    """(case-independent) largest zero-up-crossing height [m] at each gauge of ``ds``."""
+    """Largest zero-up-crossing height [m] at each gauge of ``ds`` (the range if none)."""
     out = []
     for g in range(ds.sizes["gauge"]):
         eta = ds.eta.values[:, g]
-        y = eta - eta.mean()
-        up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
-        waves = [
-            y[a : b + 1].max() - y[a : b + 1].min() for a, b in zip(up[:-1], up[1:], strict=True)
-        ]
-        out.append(max(waves) if waves else float(np.ptp(eta)))
+        waves = zero_crossing_heights(eta)
+        out.append(waves.max() if len(waves) else float(np.ptp(eta)))
     return np.array(out)
 
 
