@@ -75,8 +75,11 @@ def main(argv=None) -> int:
             s.position, s.velocity, s.density, nb.idx, s.active, mass, is_fluid, setup.const,
             rho_h,
         )  # fmt: skip
-        # Feed a negligible part of the result back so that the evaluation is not hoisted.
-        return s.replace(density=s.density + 0.0 * drho), nb
+        # Feed a negligible part of every output back, so that the evaluation is neither
+        # hoisted out of the scan nor partly removed as dead code.
+        return s.replace(
+            density=s.density + 0.0 * drho, velocity=s.velocity + 0.0 * (acc + drift)
+        ), nb
 
     def update_noop(c):
         s, nb = c

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import jax
 import jax.numpy as jnp
 
 from ._kernels import Kernel
@@ -21,7 +22,8 @@ class SPHConstants:
     h: smoothing length [m]; c0: reference speed of sound [m/s]; rho0 [kg/m^3]; gamma [-];
     b: Tait coefficient B = c0^2 rho0 / gamma [Pa]; gravity [m/s^2]; alpha: artificial
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
-    epsilon [-]; shepard_every: Shepard filter interval [steps] (0 = off).
+    epsilon [-]; shepard_every: Shepard filter interval [steps] (0 = off); pair_block:
+    particles per block of the pair sums (0 = all at once).
     """
 
     kernel: Kernel
@@ -35,6 +37,7 @@ class SPHConstants:
     delta: float
     xsph: float
     shepard_every: int
+    pair_block: int = 0
 
     @property
     def b(self) -> float:
@@ -60,35 +63,28 @@ def sound_speed(density, const: SPHConstants):
 
 
 class _Pairs:
-    """Neighbour quantities of a dense list, gathered in one pass.
+    """Neighbour quantities of a dense list for one block of particles, gathered in one pass.
 
-    The per-particle columns a pair term needs are packed into one (N, F) array and gathered
-    once as (N, K, F): one row gather instead of one per field (a large win on CPU and GPU).
-    ``col(name)`` gives the neighbours' column (N, K), ``own(name)`` the particle's (N, 1).
+    ``table`` (N, F) holds every particle's columns (named by ``index``); ``rows`` (B, F) are
+    the rows of the block's own particles and ``idx`` (B, K) their neighbour indices (padding
+    entries equal N). The neighbours' columns are gathered once as (B, K, F): one row gather
+    instead of one per field. ``col(name)`` gives the neighbours' column (B, K), ``own(name)``
+    the particles' own (B, 1).
     """
 
-    def __init__(self, position, idx, active, is_fluid, support, **fields):
-        n = position.shape[0]
-        names = ["x", "z", "active", "fluid", *fields]
-        cols = [
-            position[:, 0],
-            position[:, 1],
-            active.astype(position.dtype),
-            is_fluid.astype(position.dtype),
-            *fields.values(),
-        ]
-        self._index = {name: i for i, name in enumerate(names)}
-        self._own = jnp.stack(cols, axis=1)
+    def __init__(self, table, index, rows, idx, support):
+        n = table.shape[0]
+        self._index, self._rows = index, rows
         valid = idx < n
-        j = jnp.where(valid, idx, 0)
-        self._nb = self._own[j]  # (N, K, F)
-        r_ab = position[:, None, :] - self._nb[..., 0:2]
+        self._nb = table[jnp.where(valid, idx, 0)]  # (B, K, F)
+        r_ab = jnp.stack([self.own("x") - self.col("x"), self.own("z") - self.col("z")], -1)
         r2 = jnp.sum(r_ab * r_ab, axis=-1)
-        nb_active = self.col("active") > 0.5
+        self.own_fluid = self.own("fluid") > 0.5
         self.nb_fluid = self.col("fluid") > 0.5
-        valid = valid & active[:, None] & nb_active & (r2 < support**2)
+        valid = valid & (self.own("active") > 0.5) & (self.col("active") > 0.5)
+        valid = valid & (r2 < support**2)
         # Boundary particles interact with fluid only (dynamic boundary condition).
-        valid = valid & (is_fluid[:, None] | self.nb_fluid)
+        valid = valid & (self.own_fluid | self.nb_fluid)
         self.valid, self.r_ab = valid, r_ab
         self.r2 = jnp.where(valid, r2, support**2)
         self.r = jnp.sqrt(self.r2)
@@ -97,7 +93,40 @@ class _Pairs:
         return self._nb[..., self._index[name]]
 
     def own(self, name):
-        return self._own[:, self._index[name]][:, None]
+        return self._rows[:, self._index[name]][:, None]
+
+
+def _table(position, active, is_fluid, **fields):
+    """The (N, F) column table of every particle and its column index."""
+    cols = {
+        "x": position[:, 0],
+        "z": position[:, 1],
+        "active": active.astype(position.dtype),
+        "fluid": jnp.asarray(is_fluid).astype(position.dtype),
+        **fields,
+    }
+    return jnp.stack(list(cols.values()), axis=1), {name: i for i, name in enumerate(cols)}
+
+
+def _blocked(body, table, idx, block: int):
+    """``body(rows, idx_rows)`` over blocks of ``block`` particles (``lax.map``; 0: one block).
+
+    On a CPU a block's gathered neighbour data, (block, K, F), stays in cache, where the whole
+    (N, K, F) array would not: about 3x faster at 20k particles. The last block is padded with
+    copies of particle 0 that have no neighbours; their results are dropped.
+    """
+    n = table.shape[0]
+    if block <= 0 or block >= n:
+        return body(table, idx)
+    n_blocks = -(-n // block)
+    pad = n_blocks * block - n
+    rows = jnp.concatenate([table, jnp.broadcast_to(table[:1], (pad, table.shape[1]))])
+    idx = jnp.concatenate([idx, jnp.full((pad, idx.shape[1]), n, idx.dtype)])
+    out = jax.lax.map(
+        lambda blk: body(*blk),
+        (rows.reshape(n_blocks, block, -1), idx.reshape(n_blocks, block, -1)),
+    )
+    return jax.tree.map(lambda a: a.reshape((n_blocks * block,) + a.shape[2:])[:n], out)
 
 
 def compute_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z=None):
@@ -106,9 +135,8 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     position (N, 2) [m], velocity (N, 2) [m/s], density (N,) [kg/m^3], idx (N, K) neighbour
     indices, active (N,) bool, mass (N,) [kg/m], is_fluid (N,) bool (static NumPy).
     Returns (acceleration, density_rate, drift); boundary and inactive particles get zero
-    acceleration and drift.
+    acceleration and drift. The pair sums run in blocks of ``const.pair_block`` particles.
     """
-    is_fluid = jnp.asarray(is_fluid)
     p = pressure(density, const)
     fields = {
         "u": velocity[:, 0],
@@ -121,23 +149,34 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
         fields["c"] = sound_speed(density, const)
     if const.delta > 0.0 and hydro_z is not None:
         fields["rho_h"] = hydro_z(position[:, 1])
-    pairs = _Pairs(position, idx, active, is_fluid, const.support, **fields)
+    table, index = _table(position, active, is_fluid, **fields)
+    gravity = jnp.array([0.0, -const.gravity], position.dtype)
+
+    def block_rates(rows, idx_rows):
+        pairs = _Pairs(table, index, rows, idx_rows, const.support)
+        return _pair_rates(pairs, const, gravity, with_hydro=hydro_z is not None)
+
+    return _blocked(block_rates, table, idx, const.pair_block)
+
+
+def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
+    """(acceleration, density_rate, drift) of one block's particles from their pairs."""
     valid, r_ab, r2 = pairs.valid, pairs.r_ab, pairs.r2
     f = jnp.where(valid, const.kernel.grad_factor(pairs.r, const.h), 0.0)  # (dW/dr)/r
     m_b = pairs.col("m")
-    rho_a, rho_b = density[:, None], pairs.col("rho")
-    v_ab = velocity[:, None, :] - jnp.stack([pairs.col("u"), pairs.col("w")], axis=-1)
+    rho_a, rho_b = pairs.own("rho"), pairs.col("rho")
+    v_ab = jnp.stack([pairs.own("u") - pairs.col("u"), pairs.own("w") - pairs.col("w")], -1)
     vr = jnp.sum(v_ab * r_ab, axis=-1)
     rdotgrad = r2 * f  # r_ab . grad_a W_ab
+    fluid_pair = pairs.own_fluid & pairs.nb_fluid
 
     # Continuity.
     density_rate = jnp.sum(m_b * vr * f, axis=1)
     # Density diffusion (delta-SPH) between fluid particles, with the hydrostatic part of the
     # density difference removed (Fourtakas et al. 2019) so that it does not drive the rest state.
     if const.delta > 0.0:
-        fluid_pair = is_fluid[:, None] & pairs.nb_fluid
         drho = rho_b - rho_a
-        if hydro_z is not None:
+        if with_hydro:
             drho = drho - (pairs.col("rho_h") - pairs.own("rho_h"))
         # Laplacian form: 2 (rho_b - rho_a) (r_ba . grad_a W) / (r^2 + eta^2), positive when
         # rho_b > rho_a (physics.md writes r_ab with the opposite sign convention).
@@ -157,13 +196,11 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     if const.nu > 0.0:  # laminar viscosity (Lo & Shao 2002)
         lam = m_b * 4.0 * const.nu * rdotgrad / ((rho_a + rho_b) * (r2 + const.eta2))
         acc = acc + jnp.sum(lam[..., None] * v_ab, axis=1)
-    moving = is_fluid & active
-    gravity = jnp.array([0.0, -const.gravity], acc.dtype)
+    moving = pairs.own_fluid[:, 0] & (pairs.own("active")[:, 0] > 0.5)
     acc = jnp.where(moving[:, None], acc + gravity, 0.0)
 
-    drift = jnp.zeros_like(velocity)
+    drift = jnp.zeros_like(acc)
     if const.xsph > 0.0:
-        fluid_pair = is_fluid[:, None] & pairs.nb_fluid
         w = jnp.where(valid & fluid_pair, const.kernel.w(pairs.r, const.h), 0.0)
         drift = -const.xsph * jnp.sum((m_b * w / (0.5 * (rho_a + rho_b)))[..., None] * v_ab, 1)
         drift = jnp.where(moving[:, None], drift, 0.0)
@@ -175,13 +212,16 @@ def shepard_filter(position, density, idx, active, mass, is_fluid, const):
 
     rho_a = sum_b m_b W_ab / sum_b (m_b / rho_b) W_ab, self-contribution included.
     """
-    is_fluid = jnp.asarray(is_fluid)
-    pairs = _Pairs(position, idx, active, is_fluid, const.support, m=mass, vol=mass / density)
-    w = jnp.where(pairs.valid, const.kernel.w(pairs.r, const.h), 0.0)
+    table, index = _table(position, active, is_fluid, m=mass, vol=mass / density)
+
+    def block_sums(rows, idx_rows):
+        pairs = _Pairs(table, index, rows, idx_rows, const.support)
+        w = jnp.where(pairs.valid, const.kernel.w(pairs.r, const.h), 0.0)
+        return jnp.sum(pairs.col("m") * w, axis=1), jnp.sum(pairs.col("vol") * w, axis=1)
+
+    num, den = _blocked(block_sums, table, idx, const.pair_block)
     w0 = const.kernel.w(jnp.zeros((), position.dtype), const.h)
-    num = jnp.sum(pairs.col("m") * w, axis=1) + mass * w0
-    den = jnp.sum(pairs.col("vol") * w, axis=1) + mass / density * w0
-    filtered = num / den
+    filtered = (num + mass * w0) / (den + mass / density * w0)
     return jnp.where(jnp.asarray(is_fluid) & active, filtered, density)
 
 
@@ -212,7 +252,15 @@ def constants_from_case(case) -> SPHConstants:
         delta=s.density_diffusion,
         xsph=s.xsph,
         shepard_every=s.shepard_every,
+        pair_block=resolve_pair_block(s.pair_block),
     )
+
+
+def resolve_pair_block(pair_block) -> int:
+    """``solver.pair_block`` resolved: "auto" is 256 on a CPU backend and 0 elsewhere."""
+    if pair_block != "auto":
+        return int(pair_block)
+    return 256 if jax.default_backend() == "cpu" else 0
 
 
 def stable_time_step(const: SPHConstants, cfl: float, max_speed: float = 0.0) -> float:
@@ -232,6 +280,7 @@ __all__ = [
     "constants_from_case",
     "make_hydrostatic_density",
     "pressure",
+    "resolve_pair_block",
     "shepard_filter",
     "sound_speed",
     "stable_time_step",

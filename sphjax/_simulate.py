@@ -300,6 +300,7 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         "stepping_time_s": stepping_s,
         "particle_steps_per_s": n * n_steps / max(stepping_s, 1e-9),
         "neighbor_capacity": capacity(nbrs),
+        "pair_block": setup.const.pair_block,
         "neighbor_reallocations": n_realloc,
         "n_escaped": escaped,
     }

@@ -307,6 +307,7 @@ def _run_batch(
         "compile_time_s": compile_s or 0.0,
         "particle_steps_per_s": n * n_members * n_steps / max(wall - (compile_s or 0.0), 1e-9),
         "neighbor_capacity": capacity(nbrs),
+        "pair_block": setup.const.pair_block,
         "neighbor_reallocations": n_realloc,
         "n_devices": n_dev,
         "n_escaped": int(np.sum(~np.asarray(state.active)[:n_members])),

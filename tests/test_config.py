@@ -202,6 +202,8 @@ def test_missing_key():
         ("tank", "depth", float("inf"), "tank.depth = inf (float): expected a finite number"),
         ("gauges", "x", 1.0, "gauges.x = 1.0 (float): expected a list of numbers"),
         ("gauges", "x", [1.0, "a"], "gauges.x[1] = 'a' (str): expected a number"),
+        ("solver", "pair_block", "fast", "solver.pair_block = 'fast' (str): expected 'auto' or"),
+        ("solver", "pair_block", 2.5, "solver.pair_block = 2.5 (float): expected an integer"),
     ],
 )
 def test_wrong_type(section, key, value, expected):
@@ -232,6 +234,7 @@ def test_wrong_type(section, key, value, expected):
             "solver.laminar_viscosity = -1.0: must be >= 0 [m^2/s]",
         ),
         ("solver", "gamma", 0.5, "solver.gamma = 0.5: must be >= 1"),
+        ("solver", "pair_block", -1, "solver.pair_block = -1: must be 'auto' or an integer >= 0"),
         ("run", "chunk_steps", 0, "run.chunk_steps = 0: must be >= 1"),
         ("run", "output_dt", 20.0, "run.output_dt = 20.0: must be <= run.t_end = 10 [s]"),
         ("run", "snapshot_dt", 0.01, "run.snapshot_dt = 0.01: must be >= run.output_dt = 0.1 [s]"),

@@ -145,3 +145,60 @@ def test_blow_up_is_reported_with_time_and_reason_and_keeps_records():
     assert ds.attrs["complete"] == 0 and ds.attrs["status"] == "failed"
     assert 0 < ds.sizes["time"] < 13
     assert np.all(np.isfinite(ds.eta.values))
+
+
+@pytest.mark.parametrize("block", [1, 7, 64])
+def test_pair_blocks_agree_with_one_pass(block):
+    """Rates and the Shepard filter in blocks of particles equal the one-pass sums to round-off,
+    and so do their reverse-mode derivatives (float64, a disturbed flow with every term on)."""
+    import dataclasses
+
+    import jax
+    import jax.numpy as jnp
+
+    from sphjax._physics import compute_rates, make_hydrostatic_density, shepard_filter
+
+    case = _case(
+        solver={"dtype": "float64", "xsph": 0.5, "laminar_viscosity": 1e-6, "pair_block": 0}
+    )
+    setup = prepare(case)
+    lay, const = setup.layout, setup.const
+    assert const.pair_block == 0
+    assert block == 1 or lay.n_particles % block != 0  # a padded last block is exercised
+    pos = jnp.asarray(lay.position)
+    nbrs = setup.search.allocate(pos)
+    fluid = lay.kind == FLUID
+    rng = np.random.default_rng(3)
+    vel = jnp.asarray(np.where(fluid[:, None], 0.05 * rng.standard_normal(pos.shape), 0.0))
+    rho = jnp.asarray(lay.density * (1 + 1e-3 * rng.standard_normal(len(fluid))))
+    active = jnp.asarray(np.arange(len(fluid)) != 3)  # one parked particle
+    mass, rho_h = jnp.asarray(lay.mass), make_hydrostatic_density(const)
+
+    def rates(c, v):
+        acc, drho, drift = compute_rates(pos, v, rho, nbrs.idx, active, mass, fluid, c, rho_h)
+        return acc, drho, drift, shepard_filter(pos, rho, nbrs.idx, active, mass, fluid, c)
+
+    def loss(c, v):
+        acc, drho, drift, shep = rates(c, v)
+        return jnp.sum(acc**2) + jnp.sum(drho**2) + jnp.sum(drift**2) + jnp.sum(shep)
+
+    blocked = dataclasses.replace(const, pair_block=block)
+    ref, out = rates(const, vel), rates(blocked, vel)
+    assert float(jnp.max(jnp.abs(ref[0]))) > 1.0  # the flow is disturbed: the check has teeth
+    for a, b in zip(ref, out, strict=True):
+        np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * float(jnp.max(jnp.abs(a))))
+    g_ref = jax.grad(loss, argnums=1)(const, vel)
+    g_out = jax.grad(loss, argnums=1)(blocked, vel)
+    np.testing.assert_allclose(g_out, g_ref, rtol=1e-10, atol=1e-10 * float(jnp.max(abs(g_ref))))
+
+
+def test_pair_block_auto_resolves_for_the_backend():
+    from sphjax._physics import resolve_pair_block
+
+    assert resolve_pair_block(0) == 0 and resolve_pair_block(100) == 100
+    import jax
+
+    expected = 256 if jax.default_backend() == "cpu" else 0
+    assert prepare(_case()).const.pair_block == expected
+    result = simulate(prepare(_case(run={"t_end": 0.1})))
+    assert result.facts["pair_block"] == expected
