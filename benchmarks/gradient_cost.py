@@ -3,6 +3,7 @@
     python benchmarks/gradient_cost.py [--json OUT.json] [--n 20000] [--steps 1000,4000,16000]
                                        [--modes forward,reverse,jvp] [--output-dt 0.02]
                                        [--segment-outputs K] [--repeats 2] [--quick]
+                                       [--compile-only-steps 16000]
 
 The case is the wave flume of ``throughput.py`` (10 m x 0.4 m, piston, T = 1.2 s, H = 0.05 m,
 default solver, float32) at about ``--n`` particles, run for about each ``--steps`` time steps
@@ -33,6 +34,11 @@ the baseline peak RSS (``ru_maxrss`` after JAX import + set-up), compiles ahead 
 ``peak_bytes_in_use`` is recorded too (and is what the memory target uses there; the parent
 process never initialises a JAX backend, so each subprocess has the device to itself).
 ``compiled.memory_analysis()`` (XLA's static buffer sizes) is recorded where available.
+
+``--compile-only-steps`` compiles each mode at those step counts without running it and
+records XLA's buffer assignment (arguments + outputs + temporaries of the compiled program,
+``static_memory`` in the JSON): what the run would allocate, for runs too long to execute on
+a small machine (16k steps at 20k particles). It is a static estimate, not a measured RSS.
 
 Targets (``targets`` in the JSON): reverse at most 4x forward (every step count) and peak
 memory of the longest run under 4 GiB; the memory target is defined for 16k steps at ~20k
@@ -181,6 +187,29 @@ def _worker(spec: dict) -> dict:
         static["error"] = repr(error)
 
     times, out = [], None
+    if spec.get("compile_only"):
+        n_out, spo = setup.n_outputs, setup.steps_per_output
+        return {
+            "mode": mode,
+            "compile_only": True,
+            "n_particles": setup.layout.n_particles,
+            "steps_requested": spec["steps"],
+            "steps": n_out * spo,
+            "checkpointing": {
+                "segment_outputs": rollout.segment_outputs,
+                "n_segments": n_out // rollout.segment_outputs,
+                "n_outputs": n_out,
+                "steps_per_output": spo,
+                "stored_carries_estimate": n_out // rollout.segment_outputs
+                + rollout.segment_outputs * spo,
+                "carry_bytes": carry_bytes,
+            },
+            "compile_time_s": compile_s,
+            "compiled_memory_analysis": static,
+            "device": str(device),
+            "platform": jax.default_backend(),
+            **_environment(),
+        }
     for _ in range(spec["repeats"]):
         t0 = time.perf_counter()
         out = jax.block_until_ready(compiled(stroke))
@@ -284,9 +313,38 @@ def _memory_bytes(r: dict) -> tuple[int, str]:
     return r["peak_rss_kib"] * 1024, "process peak RSS (ru_maxrss)"
 
 
+def static_memory_rows(results: list[dict]) -> list[dict]:
+    """Compiled-only records: XLA's buffer assignment (arguments + outputs + temporaries)."""
+    rows = []
+    for r in results:
+        if not r.get("compile_only") or "error" in r:
+            continue
+        ma = r["compiled_memory_analysis"]
+        total = sum(
+            ma.get(k, 0)
+            for k in ("argument_size_in_bytes", "output_size_in_bytes", "temp_size_in_bytes")
+        )
+        rows.append(
+            {
+                "mode": r["mode"],
+                "steps": r["steps"],
+                "n_particles": r["n_particles"],
+                "checkpointing": r["checkpointing"],
+                "compile_time_s": r["compile_time_s"],
+                "xla_buffer_bytes": total,
+                "compiled_memory_analysis": ma,
+                "memory_measure": "XLA buffer assignment of the compiled program "
+                "(compiled.memory_analysis(): arguments + outputs + temporaries); not executed",
+            }
+        )
+    return rows
+
+
 def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
     rows, by_steps = [], {}
     for r in results:
+        if r.get("compile_only"):
+            continue
         by_steps.setdefault(r["steps_requested"], {})[r["mode"]] = r
     for steps, modes in sorted(by_steps.items()):
         fwd = modes.get("forward")
@@ -349,6 +407,17 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
             "pass": bool(mems) and max(mems) < MEMORY_MAX_BYTES,
         },
     }
+    static = [r for r in static_memory_rows(results) if r["mode"] == "reverse"]
+    if static:
+        big = max(static, key=lambda r: r["steps"])
+        targets["memory_under_4_GiB_static"] = {
+            "limit_bytes": MEMORY_MAX_BYTES,
+            "measure": big["memory_measure"],
+            "evaluated_at": {"steps": big["steps"], "n_particles": big["n_particles"]},
+            "applicable": n_target >= 18000 and big["steps"] >= 16000,
+            "xla_buffer_bytes": big["xla_buffer_bytes"],
+            "pass": big["xla_buffer_bytes"] < MEMORY_MAX_BYTES,
+        }
     return rows, targets
 
 
@@ -411,6 +480,12 @@ def main(argv=None) -> int:
         action="store_true",
         help="tiny sizes for a smoke test: ~1000 particles, 100 and 400 steps",
     )
+    ap.add_argument(
+        "--compile-only-steps",
+        default="",
+        help="step counts (comma-separated) to compile but not run: XLA's static memory of "
+        "each mode (for runs too long for this machine)",
+    )
     ap.add_argument("--_worker", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
 
@@ -449,15 +524,39 @@ def main(argv=None) -> int:
                     f"peak RSS {r['peak_rss_kib'] / 1024:.0f} MiB",
                     flush=True,
                 )
+    compile_only = [int(s) for s in args.compile_only_steps.split(",") if s]
+    for steps in compile_only:
+        for mode in modes:
+            spec = {
+                "mode": mode,
+                "n_target": args.n,
+                "steps": steps,
+                "dtype": args.dtype,
+                "output_dt": args.output_dt,
+                "segment_outputs": args.segment_outputs,
+                "repeats": 0,
+                "compile_only": True,
+            }
+            r = _run_worker(spec, args.timeout)
+            results.append(r)
+            if "error" in r:
+                print(f"steps ~{steps} {mode} (compile only): FAILED ({r['error']})", flush=True)
+                print(r.get("stderr_tail", ""), file=sys.stderr)
     rows, targets = summarise([r for r in results], args.n)
+    static_rows = static_memory_rows(results)
     print()
     print_table(rows)
+    for r in static_rows:
+        print(
+            f"{r['steps']:>6} {r['mode']:8} compiled only: XLA buffers "
+            f"{_fmt_mem(r['xla_buffer_bytes'])} (compile {r['compile_time_s']:.1f} s)"
+        )
     print()
     for name, t in targets.items():
         note = "" if t.get("applicable", True) else " (not applicable at these sizes)"
         print(f"target {name}: {'PASS' if t['pass'] else 'FAIL'}{note}")
 
-    ok = [r for r in results if "error" not in r]
+    ok = [r for r in results if "error" not in r and not r.get("compile_only")]
     first = ok[0] if ok else {}
     out = {
         "benchmark": "gradient_cost",
@@ -471,12 +570,14 @@ def main(argv=None) -> int:
             "dtype": args.dtype,
             "output_dt_s": args.output_dt,
             "segment_outputs": args.segment_outputs or "make_rollout default (~sqrt(n_outputs))",
+            "compile_only_steps": compile_only,
             "repeats": args.repeats,
             "quick": args.quick,
             "gauge_x_m": GAUGE_X,
             "loss": "0.5 * (H - 0.05)^2, H = first-harmonic height over all records",
         },
         "summary": rows,
+        "static_memory": static_rows,
         "targets": targets,
         "results": results,
     }
