@@ -87,17 +87,46 @@ def wave_height(
     if period is None:
         raise ValueError("period = None: this case has no wavemaker period; pass period=...")
     gauge = int(np.argmin(np.abs(ds["gauge_x"].values - gauge_x)))
-    t0, t1 = window or steady_window(config, float(ds["gauge_x"].values[gauge]), float(ds.time[-1]))
+    return steady_height(
+        config,
+        ds.time.values,
+        ds["eta"].values[:, gauge],
+        float(ds["gauge_x"].values[gauge]),
+        period,
+        window=window,
+        method=method,
+        min_periods=min_periods,
+    )
+
+
+def steady_height(
+    config: dict,
+    times,
+    eta,
+    gauge_x: float,
+    period: float,
+    *,
+    window: tuple[float, float] | None = None,
+    method: str = "harmonic",
+    min_periods: float = 2.0,
+) -> float:
+    """Wave height [m] of one gauge record ``eta`` [m] at ``times`` [s] in its steady window.
+
+    config: the resolved case (``Case.to_dict()``) that sets the window; gauge_x: the gauge's
+    position [m]; the rest as :func:`wave_height`.
+    """
+    if method not in ("harmonic", "zero_crossing"):
+        raise ValueError(f"method = {method!r}: must be one of 'harmonic', 'zero_crossing'")
+    times, eta = np.asarray(times), np.asarray(eta)
+    t0, t1 = window or steady_window(config, gauge_x, float(times[-1]))
     if t1 - t0 < min_periods * period:
         raise ValueError(
             f"window = ({t0:.3g}, {t1:.3g}) s at gauge_x = {gauge_x} m holds "
             f"{(t1 - t0) / period:.2f} periods; at least {min_periods} are needed "
             "(run longer, or move the gauge / lengthen the tank to delay the reflection)"
         )
-    sel = (ds.time.values >= t0) & (ds.time.values <= t1)
-    t, y = ds.time.values[sel], ds["eta"].values[sel, gauge]
+    sel = (times >= t0) & (times <= t1)
+    t, y = times[sel], eta[sel]
     if method == "harmonic":
         return float(2.0 * first_harmonic(t, y, period)[0])
-    if method == "zero_crossing":
-        return zero_crossing_height(t, y)
-    raise ValueError(f"method = {method!r}: must be one of 'harmonic', 'zero_crossing'")
+    return zero_crossing_height(t, y)

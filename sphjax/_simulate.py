@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 import time
 from typing import Any
 
@@ -18,6 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ._driver import ChunkLoop, run_chunks
 from ._geometry import Layout, build_layout
 from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
@@ -208,7 +208,6 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
     snap_dt = case.run.snapshot_dt
     snapshot_every = round(snap_dt / case.run.output_dt) if snap_dt else None
     size = _chunk_size(setup, snapshot_every)
-    chunk = None
     wall0 = time.perf_counter()
 
     nbrs = setup.cache.get("initial_neighbors")
@@ -218,69 +217,66 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
     state = jax.jit(setup.init_fn)(nbrs, params)
     records = [jax.tree.map(lambda a: np.asarray(a)[None], setup.observe(state, params, 0.0))]
     snapshots = [_snapshot(setup, state)] if snapshot_every else []
-    done, n_realloc, compile_s, stepping_s = 0, 0, 0.0, 0.0
-    compiled = None  # ahead-of-time compiled chunk for the current neighbour-list layout
-    status, reason = "complete", ""
-    bar = _progress_bar(case.run.t_end, progress)
+    compiled: dict = {}  # the ahead-of-time compiled chunk for the current list layout
+    compile_s = 0.0
+
+    def ready(carry):
+        # Compile separately, so that the throughput excludes it; one program per layout.
+        nonlocal compile_s
+        args = (*carry, params)
+        key = (size, jax.tree_util.tree_structure(args), *map(jax.typeof, jax.tree.leaves(args)))
+        if key not in setup.cache:
+            t_compile = time.perf_counter()
+            setup.cache[key] = make_chunk(setup, size).lower(*args).compile()
+            compile_s += time.perf_counter() - t_compile
+        compiled["chunk"] = setup.cache[key]
+
+    def advance(carry):
+        new_state, new_nbrs, obs = compiled["chunk"](*carry, params)
+        return (new_state, new_nbrs), obs
+
+    def reallocate(carry):
+        state, nbrs = carry
+        old = capacity(nbrs)
+        base = capacity(setup.search.allocate(state.position))
+        extra = max(0, math.ceil(1.5 * old) - base)
+        nbrs = setup.search.allocate(state.position, extra_capacity=extra)
+        return jax.jit(setup.refresh_fn)(state, nbrs), nbrs
+
+    def failure(carry):
+        code = int(carry[0].status)
+        if code == OK:
+            return None
+        fail_step = int(carry[0].fail_step)
+        return fail_step, (
+            f"blow-up at t = {fail_step * setup.dt:.4f} s (step {fail_step}): "
+            f"{STATUS_MESSAGES[code]}"
+        )
+
+    def after_chunk(carry, done):
+        if snapshot_every and done % snapshot_every == 0:
+            snapshots.append(_snapshot(setup, carry[0]))
+
     n = setup.layout.n_particles
-    try:
-        while done < setup.n_outputs:
-            if compiled is None:  # compile separately, so throughput excludes it
-                args = (state, nbrs, params)
-                key = (
-                    size,
-                    jax.tree_util.tree_structure(args),
-                    *map(jax.typeof, jax.tree.leaves(args)),
-                )
-                compiled = setup.cache.get(key)
-            if compiled is None:
-                t_compile = time.perf_counter()
-                chunk = chunk or make_chunk(setup, size)
-                compiled = chunk.lower(state, nbrs, params).compile()
-                setup.cache[key] = compiled
-                compile_s += time.perf_counter() - t_compile
-            t_chunk = time.perf_counter()
-            new_state, new_nbrs, obs = compiled(state, nbrs, params)
-            overflow = bool(did_overflow(new_nbrs))
-            if overflow:  # redo the chunk on a bigger list (a new layout: compile again)
-                old = capacity(nbrs)
-                base = capacity(setup.search.allocate(state.position))
-                extra = max(0, math.ceil(1.5 * old) - base)
-                nbrs = setup.search.allocate(state.position, extra_capacity=extra)
-                state = jax.jit(setup.refresh_fn)(state, nbrs)
-                n_realloc += 1
-                compiled = None
-                continue
-            obs = jax.tree.map(np.asarray, obs)
-            keep = min(size, setup.n_outputs - done)
-            code = int(new_state.status)
-            if code != OK:
-                fail_step = int(new_state.fail_step)
-                keep = min(keep, max(0, fail_step // setup.steps_per_output - done))
-                status = "failed"
-                reason = (
-                    f"blow-up at t = {fail_step * setup.dt:.4f} s (step {fail_step}): "
-                    f"{STATUS_MESSAGES[code]}"
-                )
-            records.append(jax.tree.map(lambda a, k=keep: a[:k], obs))
-            if code != OK:
-                break
-            state, nbrs = new_state, new_nbrs
-            done += keep
-            if snapshot_every and done % snapshot_every == 0:
-                snapshots.append(_snapshot(setup, state))
-            elapsed = time.perf_counter() - t_chunk
-            stepping_s += elapsed
-            if bar is not None:
-                bar.update(min(keep * case.run.output_dt, bar.total - bar.n))
-                bar.set_postfix_str(
-                    f"{n * keep * setup.steps_per_output / elapsed:.3g} particle-steps/s"
-                )
-    except KeyboardInterrupt:
-        status, reason = "interrupted", "interrupted by the user (KeyboardInterrupt)"
-    finally:
-        if bar is not None:
-            bar.close()
+    loop = ChunkLoop(
+        n_outputs=setup.n_outputs,
+        size=size,
+        steps_per_output=setup.steps_per_output,
+        output_dt=case.run.output_dt,
+        t_end=case.run.t_end,
+        particle_steps_per_step=n,
+        advance=advance,
+        overflowed=lambda carry: bool(did_overflow(carry[1])),
+        reallocate=reallocate,
+        failure=failure,
+        take=lambda obs, keep: jax.tree.map(lambda a: np.asarray(a)[:keep], obs),
+        ready=ready,
+        after_chunk=after_chunk,
+    )
+    run = run_chunks(loop, (state, nbrs), progress)
+    (state, nbrs), records = run.carry, records + run.records
+    status, reason, n_realloc = run.status, run.reason, run.n_reallocations
+    stepping_s = run.stepping_s
     wall = time.perf_counter() - wall0
     recs = {k: np.concatenate([r[k] for r in records]) for k in records[0]}
     n_records = len(recs["paddle_x"])
@@ -306,18 +302,3 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
     }
     times = np.arange(n_records) * setup.steps_per_output * setup.dt
     return RunResult(setup, times, recs, facts, snapshots, state)
-
-
-def _progress_bar(total: float, enabled: bool):
-    if not enabled:
-        return None
-    from tqdm.auto import tqdm
-
-    return tqdm(
-        total=total,
-        unit="s",
-        unit_scale=False,
-        desc="simulated time",
-        file=sys.stderr,
-        bar_format="{desc}: {n:.2f}/{total:.2f} s |{bar}| {elapsed}<{remaining} {postfix}",
-    )

@@ -32,12 +32,13 @@ import jax.numpy as jnp
 import numpy as np
 import xarray as xr
 
-from ._analysis import first_harmonic, steady_window
+from ._analysis import steady_height
 from ._config import Case, load_case
+from ._driver import ChunkLoop, run_chunks
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
-from ._simulate import SimulationError, _chunk_size, _progress_bar, make_chunk, prepare
+from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
 from ._theory import piston_stroke
 from ._wavemaker import WavemakerParams
 
@@ -234,59 +235,60 @@ def _run_batch(
     nbrs = place(jax.tree.map(lambda a: jnp.broadcast_to(a, (n_batch,) + a.shape), nbrs1))
     state = place(init(nbrs, params))  # every leaf batch-sharded: one chunk compile
     records = [jax.tree.map(lambda a: np.asarray(a)[:n_members, None], observe(state, params))]
-    done, n_realloc, compile_s = 0, 0, None
-    status, reason, failed = "complete", "", None
-    bar = _progress_bar(case.run.t_end, progress)
+    compile_s, failed = None, None
+
+    def advance(carry):
+        nonlocal compile_s
+        t_chunk = time.perf_counter()
+        new_state, new_nbrs, obs = chunk(*carry, params)
+        if compile_s is None:  # the first call compiles (one program for the whole batch)
+            jax.block_until_ready(new_state.status)
+            compile_s = time.perf_counter() - t_chunk
+        return (new_state, new_nbrs), obs
+
+    def reallocate(carry):  # every member on one bigger shared list
+        state, nbrs = carry
+        old = capacity(nbrs)
+        pos = np.asarray(state.position)[:n_members]
+        bases = [capacity(search.allocate(jnp.asarray(p))) for p in pos]
+        k = int(np.argmax(bases))
+        extra = max(0, math.ceil(1.5 * old) - bases[k])
+        template = search.allocate(jnp.asarray(pos[k]), extra_capacity=extra)
+        nbrs = place(rebuild(state.position, template))
+        return place(refresh(state, nbrs)), nbrs
+
+    def failure(carry):
+        nonlocal failed
+        codes = np.asarray(carry[0].status)[:n_members]
+        if np.all(codes == OK):
+            return None
+        fail_steps = np.asarray(carry[0].fail_step)[:n_members]
+        bad = np.flatnonzero(codes != OK)
+        failed = int(bad[np.argmin(fail_steps[bad])])
+        fail_step = int(fail_steps[failed])
+        return fail_step, (
+            f"sweep member {labels[failed]}: blow-up at t = {fail_step * setup.dt:.4f} s "
+            f"(step {fail_step}): {STATUS_MESSAGES[int(codes[failed])]}"
+        )
+
     n = setup.layout.n_particles
-    try:
-        while done < setup.n_outputs:
-            t_chunk = time.perf_counter()
-            new_state, new_nbrs, obs = chunk(state, nbrs, params)
-            overflow = bool(np.any(np.asarray(did_overflow(new_nbrs))))
-            if compile_s is None:
-                compile_s = time.perf_counter() - t_chunk
-            if overflow:  # redo the chunk, every member on a bigger shared list
-                old = capacity(nbrs)
-                pos = np.asarray(state.position)[:n_members]
-                bases = [capacity(search.allocate(jnp.asarray(p))) for p in pos]
-                k = int(np.argmax(bases))
-                extra = max(0, math.ceil(1.5 * old) - bases[k])
-                template = search.allocate(jnp.asarray(pos[k]), extra_capacity=extra)
-                nbrs = place(rebuild(state.position, template))
-                state = place(refresh(state, nbrs))
-                n_realloc += 1
-                continue
-            obs = jax.tree.map(lambda a: np.asarray(a)[:n_members], obs)
-            keep = min(size, setup.n_outputs - done)
-            codes = np.asarray(new_state.status)[:n_members]
-            if np.any(codes != OK):
-                fail_steps = np.asarray(new_state.fail_step)[:n_members]
-                bad = np.flatnonzero(codes != OK)
-                failed = int(bad[np.argmin(fail_steps[bad])])
-                fail_step = int(fail_steps[failed])
-                keep = min(keep, max(0, fail_step // spo - done))
-                status = "failed"
-                reason = (
-                    f"sweep member {labels[failed]}: blow-up at t = {fail_step * setup.dt:.4f} s "
-                    f"(step {fail_step}): {STATUS_MESSAGES[int(codes[failed])]}"
-                )
-            records.append(jax.tree.map(lambda a, k=keep: a[:, :k], obs))
-            if failed is not None:
-                break
-            state, nbrs = new_state, new_nbrs
-            done += keep
-            elapsed = time.perf_counter() - t_chunk
-            if bar is not None:
-                bar.update(min(keep * case.run.output_dt, bar.total - bar.n))
-                rate = n * n_members * keep * spo / elapsed
-                bar.set_postfix_str(
-                    f"{n_members} member{'s' * (n_members > 1)}, {rate:.3g} particle-steps/s"
-                )
-    except KeyboardInterrupt:
-        status, reason = "interrupted", "interrupted by the user (KeyboardInterrupt)"
-    finally:
-        if bar is not None:
-            bar.close()
+    loop = ChunkLoop(
+        n_outputs=setup.n_outputs,
+        size=size,
+        steps_per_output=spo,
+        output_dt=case.run.output_dt,
+        t_end=case.run.t_end,
+        particle_steps_per_step=n * n_members,
+        advance=advance,
+        overflowed=lambda carry: bool(np.any(np.asarray(did_overflow(carry[1])))),
+        reallocate=reallocate,
+        failure=failure,
+        take=lambda obs, keep: jax.tree.map(lambda a: np.asarray(a)[:n_members, :keep], obs),
+        label=f"{n_members} member{'s' * (n_members > 1)}, ",
+    )
+    run = run_chunks(loop, (state, nbrs), progress)
+    (state, nbrs), records = run.carry, records + run.records
+    status, reason, n_realloc = run.status, run.reason, run.n_reallocations
     wall = time.perf_counter() - wall0
     recs = {k: np.concatenate([r[k] for r in records], axis=1) for k in records[0]}
     n_records = recs["paddle_x"].shape[1]
@@ -420,13 +422,13 @@ def _run_dask(
 
 
 def _member_height(config: dict, times, eta, period: float, gauge_x: float) -> float:
+    """First-harmonic height [m] of one member's gauge record (NaN if the window is short)."""
     config = copy.deepcopy(config)
-    config["wavemaker"]["period"] = period
-    t0, t1 = steady_window(config, gauge_x, float(times[-1]))
-    if t1 - t0 < 2.0 * period:
+    config["wavemaker"]["period"] = period  # the member's period sets its steady window
+    try:
+        return steady_height(config, times, eta, gauge_x, period)
+    except ValueError:
         return float("nan")
-    sel = (times >= t0) & (times <= t1)
-    return float(2.0 * first_harmonic(times[sel], eta[sel], period)[0])
 
 
 def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> xr.Dataset:

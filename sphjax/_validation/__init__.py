@@ -1,12 +1,13 @@
 """The validation suite: ``sphjax validate --out DIR [--quick]`` or :func:`validate`.
 
-Each case is a module with ``validate(mode, out, progress) -> CaseReport``; :data:`CASES` lists
+Each case is a module with ``validate(mode, out, progress) -> CaseReport``; :data:`CASE_NAMES` lists
 them in report order. ``mode`` is "quick" (coarse, a few minutes in all, run by the test suite)
 or "full" (the resolutions and tolerances of the validation issue).
 """
 
 from __future__ import annotations
 
+import importlib
 import sys
 import traceback
 from collections.abc import Callable, Sequence
@@ -17,20 +18,21 @@ from ._report import CaseReport, Check, write_report
 MODES = ("quick", "full")
 
 
-def _cases() -> dict[str, Callable]:
-    from . import _beach, _dam_break, _hydrostatic, _thesis, _waves
+# Case name -> (module, function), in report order; modules are imported when a case runs.
+_REGISTRY = {
+    "hydrostatic": ("_hydrostatic", "validate"),
+    "dam_break": ("_dam_break", "validate"),
+    "regular_waves": ("_waves", "validate_regular"),
+    "convergence": ("_waves", "validate_convergence"),
+    "thesis_flume": ("_thesis", "validate"),
+    "beach": ("_beach", "validate"),
+}
+CASE_NAMES = tuple(_REGISTRY)
 
-    return {
-        "hydrostatic": _hydrostatic.validate,
-        "dam_break": _dam_break.validate,
-        "regular_waves": _waves.validate_regular,
-        "convergence": _waves.validate_convergence,
-        "thesis_flume": _thesis.validate,
-        "beach": _beach.validate,
-    }
 
-
-CASE_NAMES = ("hydrostatic", "dam_break", "regular_waves", "convergence", "thesis_flume", "beach")
+def _case_function(name: str) -> Callable:
+    module, function = _REGISTRY[name]
+    return getattr(importlib.import_module(f".{module}", __name__), function)
 
 
 def validate(
@@ -49,10 +51,9 @@ def validate(
     A case that fails to run (a blow-up) is reported as failed with its error; the others go on.
     """
     mode = "quick" if quick else "full"
-    registry = _cases()
     selected = list(CASE_NAMES if cases is None else cases)
     for name in selected:
-        if name not in registry:
+        if name not in _REGISTRY:
             raise ValueError(f"case = {name!r}: must be one of {', '.join(CASE_NAMES)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -62,7 +63,7 @@ def validate(
         if progress:
             print(f"[validate {mode}] {name} ...", file=sys.stderr, flush=True)
         try:
-            report = registry[name](mode, out, progress=progress)
+            report = _case_function(name)(mode, out, progress=progress)
         except KeyboardInterrupt:
             reports.append(CaseReport(key=name, title=name, error="interrupted by the user"))
             break
