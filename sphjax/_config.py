@@ -429,10 +429,10 @@ class Solver(_Section):
         neighbor_skin: Verlet skin of the neighbour list as a fraction of h [-], in [0, 2].
         neighbor_capacity: capacity multiplier of the neighbour list [-], > 0 (< 1 forces
             re-allocation).
-        pair_block: particles per block of the pair sums [-]: "auto" (256 on CPUs, where a
-            block's neighbour data stays in cache, about 3x faster at 20k particles; 0 on
-            GPUs), 0 (all particles at once) or a block size >= 1. Results do not depend on
-            it beyond round-off.
+        pair_block: particles per block of the pair sums [-]: "auto" (on a CPU about 16k
+            pair slots per block, so that a block's neighbour data stays in cache: 256 at the
+            default h = 1.6 dp; 0 on a GPU), 0 (all particles at once) or a block size >= 1.
+            Results do not depend on it beyond round-off.
         rho0: reference density [kg/m^3], > 0.
         gravity: gravitational acceleration [m/s^2], > 0.
         gamma: exponent of the Tait equation of state [-], >= 1.

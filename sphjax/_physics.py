@@ -23,7 +23,8 @@ class SPHConstants:
     b: Tait coefficient B = c0^2 rho0 / gamma [Pa]; gravity [m/s^2]; alpha: artificial
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
     epsilon [-]; shepard_every: Shepard filter interval [steps] (0 = off); pair_block:
-    particles per block of the pair sums (0 = all at once).
+    particles per block of the pair sums (0 = all at once, ``AUTO_BLOCK`` = chosen from the
+    neighbour-list capacity, see ``resolve_pair_block``).
     """
 
     kernel: Kernel
@@ -54,12 +55,16 @@ class SPHConstants:
 
 def pressure(density, const: SPHConstants):
     """Tait equation of state P = B ((rho/rho0)^gamma - 1) [Pa]."""
-    return const.b * ((density / const.rho0) ** const.gamma - 1.0)
+    gamma = int(const.gamma) if float(const.gamma).is_integer() else const.gamma
+    return const.b * ((density / const.rho0) ** gamma - 1.0)
 
 
 def sound_speed(density, const: SPHConstants):
     """Local speed of sound c = c0 (rho/rho0)^((gamma-1)/2) [m/s]."""
-    return const.c0 * (density / const.rho0) ** (0.5 * (const.gamma - 1.0))
+    exponent = 0.5 * (const.gamma - 1.0)
+    if float(exponent).is_integer():  # gamma = 7: a cube, not a general power
+        exponent = int(exponent)
+    return const.c0 * (density / const.rho0) ** exponent
 
 
 class _Pairs:
@@ -79,9 +84,11 @@ class _Pairs:
         self._nb = table[jnp.where(valid, idx, 0)]  # (B, K, F)
         r_ab = jnp.stack([self.own("x") - self.col("x"), self.own("z") - self.col("z")], -1)
         r2 = jnp.sum(r_ab * r_ab, axis=-1)
-        self.own_fluid = self.own("fluid") > 0.5
-        self.nb_fluid = self.col("fluid") > 0.5
-        valid = valid & (self.own("active") > 0.5) & (self.col("active") > 0.5)
+        # flags = 2 fluid + active, exact small integers in any float type.
+        own_flags, nb_flags = self.own("flags"), self.col("flags")
+        self.own_fluid, self.nb_fluid = own_flags > 1.5, nb_flags > 1.5
+        self.own_active = (own_flags == 1.0) | (own_flags == 3.0)
+        valid = valid & self.own_active & ((nb_flags == 1.0) | (nb_flags == 3.0))
         valid = valid & (r2 < support**2)
         # Boundary particles interact with fluid only (dynamic boundary condition).
         valid = valid & (self.own_fluid | self.nb_fluid)
@@ -101,8 +108,7 @@ def _table(position, active, is_fluid, **fields):
     cols = {
         "x": position[:, 0],
         "z": position[:, 1],
-        "active": active.astype(position.dtype),
-        "fluid": jnp.asarray(is_fluid).astype(position.dtype),
+        "flags": active.astype(position.dtype) + 2.0 * jnp.asarray(is_fluid, position.dtype),
         **fields,
     }
     return jnp.stack(list(cols.values()), axis=1), {name: i for i, name in enumerate(cols)}
@@ -137,16 +143,12 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     Returns (acceleration, density_rate, drift); boundary and inactive particles get zero
     acceleration and drift. The pair sums run in blocks of ``const.pair_block`` particles.
     """
-    p = pressure(density, const)
     fields = {
         "u": velocity[:, 0],
         "w": velocity[:, 1],
         "rho": density,
         "m": mass,
-        "p_rho2": p / density**2,
     }
-    if const.alpha > 0.0:
-        fields["c"] = sound_speed(density, const)
     if const.delta > 0.0 and hydro_z is not None:
         fields["rho_h"] = hydro_z(position[:, 1])
     table, index = _table(position, active, is_fluid, **fields)
@@ -156,7 +158,7 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
         pairs = _Pairs(table, index, rows, idx_rows, const.support)
         return _pair_rates(pairs, const, gravity, with_hydro=hydro_z is not None)
 
-    return _blocked(block_rates, table, idx, const.pair_block)
+    return _blocked(block_rates, table, idx, resolve_pair_block(const.pair_block, idx.shape[1]))
 
 
 def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
@@ -186,9 +188,9 @@ def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
         )
 
     # Momentum: pressure and Monaghan artificial viscosity.
-    coef = pairs.own("p_rho2") + pairs.col("p_rho2")
+    coef = pressure(rho_a, const) / rho_a**2 + pressure(rho_b, const) / rho_b**2
     if const.alpha > 0.0:
-        c_ab = 0.5 * (pairs.own("c") + pairs.col("c"))
+        c_ab = 0.5 * (sound_speed(pairs.own("rho"), const) + sound_speed(rho_b, const))
         rho_ab = 0.5 * (rho_a + rho_b)
         mu = const.h * vr / (r2 + const.eta2)
         coef = coef + jnp.where(vr < 0.0, -const.alpha * c_ab * mu / rho_ab, 0.0)
@@ -196,7 +198,7 @@ def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
     if const.nu > 0.0:  # laminar viscosity (Lo & Shao 2002)
         lam = m_b * 4.0 * const.nu * rdotgrad / ((rho_a + rho_b) * (r2 + const.eta2))
         acc = acc + jnp.sum(lam[..., None] * v_ab, axis=1)
-    moving = pairs.own_fluid[:, 0] & (pairs.own("active")[:, 0] > 0.5)
+    moving = pairs.own_fluid[:, 0] & pairs.own_active[:, 0]
     acc = jnp.where(moving[:, None], acc + gravity, 0.0)
 
     drift = jnp.zeros_like(acc)
@@ -219,7 +221,8 @@ def shepard_filter(position, density, idx, active, mass, is_fluid, const):
         w = jnp.where(pairs.valid, const.kernel.w(pairs.r, const.h), 0.0)
         return jnp.sum(pairs.col("m") * w, axis=1), jnp.sum(pairs.col("vol") * w, axis=1)
 
-    num, den = _blocked(block_sums, table, idx, const.pair_block)
+    block = resolve_pair_block(const.pair_block, idx.shape[1])
+    num, den = _blocked(block_sums, table, idx, block)
     w0 = const.kernel.w(jnp.zeros((), position.dtype), const.h)
     filtered = (num + mass * w0) / (den + mass / density * w0)
     return jnp.where(jnp.asarray(is_fluid) & active, filtered, density)
@@ -252,15 +255,27 @@ def constants_from_case(case) -> SPHConstants:
         delta=s.density_diffusion,
         xsph=s.xsph,
         shepard_every=s.shepard_every,
-        pair_block=resolve_pair_block(s.pair_block),
+        pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
     )
 
 
-def resolve_pair_block(pair_block) -> int:
-    """``solver.pair_block`` resolved: "auto" is 256 on a CPU backend and 0 elsewhere."""
-    if pair_block != "auto":
+AUTO_BLOCK = -1  # SPHConstants.pair_block: chosen from the list capacity when traced
+_BLOCK_PAIRS = 16384  # pair slots per block on a CPU: ~16k keeps a block's data in cache
+
+
+def resolve_pair_block(pair_block, capacity: int) -> int:
+    """Particles per block for a list of ``capacity`` neighbours per particle.
+
+    pair_block: ``solver.pair_block`` ("auto" or ``AUTO_BLOCK``, 0, or a size). "auto" is 0
+    (one pass) off the CPU, and on a CPU the power of two nearest 16384 / capacity (256 at
+    the default h = 1.6 dp, 512 at 1.3 dp), clamped to [64, 4096].
+    """
+    if pair_block not in ("auto", AUTO_BLOCK):
         return int(pair_block)
-    return 256 if jax.default_backend() == "cpu" else 0
+    if jax.default_backend() != "cpu":
+        return 0
+    block = 2 ** round(math.log2(_BLOCK_PAIRS / max(1, capacity)))
+    return int(min(4096, max(64, block)))
 
 
 def stable_time_step(const: SPHConstants, cfl: float, max_speed: float = 0.0) -> float:
@@ -275,6 +290,7 @@ def stable_time_step(const: SPHConstants, cfl: float, max_speed: float = 0.0) ->
 
 
 __all__ = [
+    "AUTO_BLOCK",
     "SPHConstants",
     "compute_rates",
     "constants_from_case",

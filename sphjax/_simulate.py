@@ -22,7 +22,7 @@ from ._geometry import Layout, build_layout
 from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
 from ._observe import make_observer
-from ._physics import SPHConstants, constants_from_case, stable_time_step
+from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
 from ._wavemaker import WavemakerParams
 
 
@@ -296,7 +296,7 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         "stepping_time_s": stepping_s,
         "particle_steps_per_s": n * n_steps / max(stepping_s, 1e-9),
         "neighbor_capacity": capacity(nbrs),
-        "pair_block": setup.const.pair_block,
+        "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
         "neighbor_reallocations": n_realloc,
         "n_escaped": escaped,
     }

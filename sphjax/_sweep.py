@@ -38,6 +38,7 @@ from ._driver import ChunkLoop, run_chunks
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
+from ._physics import resolve_pair_block
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
 from ._theory import piston_stroke
 from ._wavemaker import WavemakerParams
@@ -309,7 +310,7 @@ def _run_batch(
         "compile_time_s": compile_s or 0.0,
         "particle_steps_per_s": n * n_members * n_steps / max(wall - (compile_s or 0.0), 1e-9),
         "neighbor_capacity": capacity(nbrs),
-        "pair_block": setup.const.pair_block,
+        "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
         "neighbor_reallocations": n_realloc,
         "n_devices": n_dev,
         "n_escaped": int(np.sum(~np.asarray(state.active)[:n_members])),

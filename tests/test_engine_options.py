@@ -192,13 +192,19 @@ def test_pair_blocks_agree_with_one_pass(block):
     np.testing.assert_allclose(g_out, g_ref, rtol=1e-10, atol=1e-10 * float(jnp.max(abs(g_ref))))
 
 
-def test_pair_block_auto_resolves_for_the_backend():
-    from sphjax._physics import resolve_pair_block
-
-    assert resolve_pair_block(0) == 0 and resolve_pair_block(100) == 100
+def test_pair_block_auto_resolves_for_the_backend_and_list():
     import jax
 
-    expected = 256 if jax.default_backend() == "cpu" else 0
-    assert prepare(_case()).const.pair_block == expected
-    result = simulate(prepare(_case(run={"t_end": 0.1})))
-    assert result.facts["pair_block"] == expected
+    from sphjax._physics import AUTO_BLOCK, resolve_pair_block
+
+    assert resolve_pair_block(0, 55) == 0 and resolve_pair_block(100, 55) == 100
+    on_cpu = jax.default_backend() == "cpu"
+    # About 16k pair slots per block on a CPU: 256 at K = 55 (h = 1.6 dp), 512 at K = 31.
+    assert resolve_pair_block("auto", 55) == (256 if on_cpu else 0)
+    assert resolve_pair_block(AUTO_BLOCK, 31) == (512 if on_cpu else 0)
+    assert resolve_pair_block("auto", 1) == (4096 if on_cpu else 0)
+    setup = prepare(_case(run={"t_end": 0.1}))
+    assert setup.const.pair_block == AUTO_BLOCK
+    result = simulate(setup)
+    k = result.facts["neighbor_capacity"]
+    assert result.facts["pair_block"] == resolve_pair_block("auto", k)
