@@ -1,0 +1,49 @@
+"""The first full-mode regular-wave case (T = 0.8 s, H = 0.04 m, d = 0.2 m) at another dp.
+
+    python experiments/validation/intermediate/regular_wave_at_dp.py DP OUT.json
+
+The full mode of ``sphjax validate`` runs this case at dp = 0.005 m (H/dp = 8). This script
+runs the same tank, gauges and measurements (``sphjax._validation._waves.measure``) at DP
+[m], e.g. 0.01 m (H/dp = 4), prints the headline numbers and writes them to OUT.json. It is
+an intermediate point between the quick mode (H/dp = 2) and the full mode, not a check.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+
+from sphjax._validation import _waves
+
+
+def main(argv: list[str]) -> int:
+    dp, out_path = float(argv[0]), argv[1]
+    spec = dataclasses.replace(_waves.REGULAR["full"][0], dp=dp)
+    case = spec.case()
+    print(f"{spec.name}: tank {case.tank.length:g} m, t_end {case.run.t_end:g} s", flush=True)
+    m = _waves.measure(spec, progress=True)
+    facts = m["result"].facts
+    out = {
+        "spec": dataclasses.asdict(spec),
+        "n_particles": facts["n_particles"],
+        "n_steps": facts["n_steps"],
+        "particle_steps_per_s": facts["particle_steps_per_s"],
+        "wall_time_s": m["wall_time_s"],
+        "gauge_x_over_L": (m["gauge_x"] / m["wavelength_theory"]).tolist(),
+        "height_over_biesel": (m["heights"] / m["h_biesel"]).tolist(),
+        "height_error_1_2L_pct": _waves._height_error(m, 1.0, 2.0),
+        "wavelength_error_pct": 100 * (m["wavelength_measured"] / m["wavelength_theory"] - 1),
+        "decay_per_wavelength_pct": 100 * m["decay_per_wavelength"],
+        "decay_3L_pct": 100 * m["decay_3L"],
+        "velocities (z, u, u_th, w, w_th)": m["velocities"],
+        "energy_ratio": (m["energy_kinetic"] + m["energy_potential"]) / m["energy_theory"],
+    }
+    print(json.dumps(out, indent=1))
+    with open(out_path, "w") as f:
+        json.dump(out, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))
