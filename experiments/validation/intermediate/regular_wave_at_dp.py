@@ -1,11 +1,12 @@
-"""The first full-mode regular-wave case (T = 0.8 s, H = 0.04 m, d = 0.2 m) at another dp.
+"""A full-mode regular-wave case at another particle spacing.
 
-    python experiments/validation/intermediate/regular_wave_at_dp.py DP OUT.json
+    python experiments/validation/intermediate/regular_wave_at_dp.py DP OUT.json [CASE]
 
-The full mode of ``sphjax validate`` runs this case at dp = 0.005 m (H/dp = 8). This script
-runs the same tank, gauges and measurements (``sphjax._validation._waves.measure``) at DP
-[m], e.g. 0.01 m (H/dp = 4), prints the headline numbers and writes them to OUT.json. It is
-an intermediate point between the quick mode (H/dp = 2) and the full mode, not a check.
+The full mode of ``sphjax validate`` runs its three regular-wave cases (CASE = 1, 2, 3:
+T = 0.8, 1.0, 1.2 s; default 1) at dp = 0.005 m (H/dp = 8). This script runs the same tank,
+gauges and measurements (``sphjax._validation._waves.measure``) at DP [m], e.g. 0.01 m
+(H/dp = 4), prints the headline numbers and writes them to OUT.json. It is an intermediate
+point between the quick mode (H/dp = 2) and the full mode, not a check.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from sphjax._validation import _waves
 
 def main(argv: list[str]) -> int:
     dp, out_path = float(argv[0]), argv[1]
-    spec = dataclasses.replace(_waves.REGULAR["full"][0], dp=dp)
+    index = int(argv[2]) if len(argv) > 2 else 1
+    spec = dataclasses.replace(_waves.REGULAR["full"][index - 1], dp=dp)
     case = spec.case()
     print(f"{spec.name}: tank {case.tank.length:g} m, t_end {case.run.t_end:g} s", flush=True)
     m = _waves.measure(spec, progress=True)
