@@ -118,8 +118,9 @@ def _blocked(body, table, idx, block: int):
     """``body(rows, idx_rows)`` over blocks of ``block`` particles (``lax.map``; 0: one block).
 
     On a CPU a block's gathered neighbour data, (block, K, F), stays in cache, where the whole
-    (N, K, F) array would not: about 3x faster at 20k particles. The last block is padded with
-    copies of particle 0 that have no neighbours; their results are dropped.
+    (N, K, F) array would not: 1.25x faster at 20k particles and 2x at 85k on 2 cores. The
+    last block is padded with copies of particle 0 that have no neighbours; their results are
+    dropped.
     """
     n = table.shape[0]
     if block <= 0 or block >= n:
