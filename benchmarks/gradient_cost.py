@@ -186,24 +186,26 @@ def _worker(spec: dict) -> dict:
     except Exception as error:  # not every backend reports it
         static["error"] = repr(error)
 
+    n_out, spo = setup.n_outputs, setup.steps_per_output
+    seg = rollout.segment_outputs
+    checkpointing = {
+        "segment_outputs": seg,
+        "n_segments": n_out // seg,
+        "n_outputs": n_out,
+        "steps_per_output": spo,
+        "output_dt_s": case.run.output_dt,
+        "stored_carries_estimate": n_out // seg + seg * spo,
+        "carry_bytes": carry_bytes,
+    }
     times, out = [], None
     if spec.get("compile_only"):
-        n_out, spo = setup.n_outputs, setup.steps_per_output
         return {
             "mode": mode,
             "compile_only": True,
             "n_particles": setup.layout.n_particles,
             "steps_requested": spec["steps"],
             "steps": n_out * spo,
-            "checkpointing": {
-                "segment_outputs": rollout.segment_outputs,
-                "n_segments": n_out // rollout.segment_outputs,
-                "n_outputs": n_out,
-                "steps_per_output": spo,
-                "stored_carries_estimate": n_out // rollout.segment_outputs
-                + rollout.segment_outputs * spo,
-                "carry_bytes": carry_bytes,
-            },
+            "checkpointing": checkpointing,
             "compile_time_s": compile_s,
             "compiled_memory_analysis": static,
             "device": str(device),
@@ -231,8 +233,6 @@ def _worker(spec: dict) -> dict:
     except Exception:
         pass
 
-    n_out, spo = setup.n_outputs, setup.steps_per_output
-    seg = rollout.segment_outputs
     return {
         "mode": mode,
         "n_target": spec["n_target"],
@@ -244,15 +244,7 @@ def _worker(spec: dict) -> dict:
         "steps": n_out * spo,
         "dt_s": setup.dt,
         "simulated_time_s": n_out * spo * setup.dt,
-        "checkpointing": {
-            "segment_outputs": seg,
-            "n_segments": n_out // seg,
-            "n_outputs": n_out,
-            "steps_per_output": spo,
-            "output_dt_s": case.run.output_dt,
-            "stored_carries_estimate": n_out // seg + seg * spo,
-            "carry_bytes": carry_bytes,
-        },
+        "checkpointing": checkpointing,
         "neighbor_capacity": rollout.neighbor_capacity,
         "compile_time_s": compile_s,
         "times_s": times,
@@ -501,18 +493,22 @@ def main(argv=None) -> int:
     steps_list = [int(s) for s in args.steps.split(",")]
     modes = args.modes.split(",")
     results = []
+
+    def spec(mode: str, steps: int, compile_only: bool = False) -> dict:
+        return {
+            "mode": mode,
+            "n_target": args.n,
+            "steps": steps,
+            "dtype": args.dtype,
+            "output_dt": args.output_dt,
+            "segment_outputs": args.segment_outputs,
+            "repeats": 0 if compile_only else args.repeats,
+            "compile_only": compile_only,
+        }
+
     for steps in steps_list:
         for mode in modes:
-            spec = {
-                "mode": mode,
-                "n_target": args.n,
-                "steps": steps,
-                "dtype": args.dtype,
-                "output_dt": args.output_dt,
-                "segment_outputs": args.segment_outputs,
-                "repeats": args.repeats,
-            }
-            r = _run_worker(spec, args.timeout)
+            r = _run_worker(spec(mode, steps), args.timeout)
             results.append(r)
             if "error" in r:
                 print(f"steps ~{steps} {mode}: FAILED ({r['error']})", flush=True)
@@ -527,17 +523,7 @@ def main(argv=None) -> int:
     compile_only = [int(s) for s in args.compile_only_steps.split(",") if s]
     for steps in compile_only:
         for mode in modes:
-            spec = {
-                "mode": mode,
-                "n_target": args.n,
-                "steps": steps,
-                "dtype": args.dtype,
-                "output_dt": args.output_dt,
-                "segment_outputs": args.segment_outputs,
-                "repeats": 0,
-                "compile_only": True,
-            }
-            r = _run_worker(spec, args.timeout)
+            r = _run_worker(spec(mode, steps, compile_only=True), args.timeout)
             results.append(r)
             if "error" in r:
                 print(f"steps ~{steps} {mode} (compile only): FAILED ({r['error']})", flush=True)
