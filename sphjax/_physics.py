@@ -191,7 +191,7 @@ def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
     # Momentum: pressure and Monaghan artificial viscosity.
     coef = pressure(rho_a, const) / rho_a**2 + pressure(rho_b, const) / rho_b**2
     if const.alpha > 0.0:
-        c_ab = 0.5 * (sound_speed(pairs.own("rho"), const) + sound_speed(rho_b, const))
+        c_ab = 0.5 * (sound_speed(rho_a, const) + sound_speed(rho_b, const))
         rho_ab = 0.5 * (rho_a + rho_b)
         mu = const.h * vr / (r2 + const.eta2)
         coef = coef + jnp.where(vr < 0.0, -const.alpha * c_ab * mu / rho_ab, 0.0)
