@@ -126,6 +126,46 @@ def test_quick_case_passes(quick, case):
     assert not failed, failed
 
 
+def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
+    from sphjax import load_case
+    from sphjax._simulate import prepare
+    from sphjax._validation._common import run_case_cached
+    from sphjax._validation._thesis import experiments_dir
+
+    case = load_case(
+        experiments_dir() / "tiny_flume.toml", {"run.t_end": 0.4, "run.snapshot_dt": 0.2}
+    )
+    setup = prepare(case)
+    fresh, ds = run_case_cached(case, tmp_path / "tiny", setup=setup)
+    assert "loaded_from" not in fresh.facts and len(fresh.snapshots) >= 2
+    loaded, ds2 = run_case_cached(case, tmp_path / "tiny", setup=setup)
+    assert loaded.facts["loaded_from"].endswith("tiny.nc")
+    for key in ("n_steps", "n_particles", "status", "n_escaped", "stepping_time_s"):
+        assert loaded.facts[key] == fresh.facts[key], key
+    np.testing.assert_array_equal(ds2.eta.values, ds.eta.values)
+    np.testing.assert_array_equal(loaded.records["u"], fresh.records["u"])
+    assert [s["time"] for s in loaded.snapshots] == [s["time"] for s in fresh.snapshots]
+    np.testing.assert_allclose(loaded.snapshots[-1]["x"], fresh.snapshots[-1]["x"], rtol=1e-6)
+    np.testing.assert_array_equal(loaded.snapshots[-1]["active"], fresh.snapshots[-1]["active"])
+    # A changed configuration is run again, and replaces the stored run.
+    longer = load_case(
+        experiments_dir() / "tiny_flume.toml", {"run.t_end": 0.6, "run.snapshot_dt": 0.2}
+    )
+    rerun, ds3 = run_case_cached(longer, tmp_path / "tiny", setup=prepare(longer))
+    assert "loaded_from" not in rerun.facts and ds3.time.values[-1] > ds.time.values[-1]
+    assert (
+        "loaded_from" in run_case_cached(longer, tmp_path / "tiny", setup=prepare(longer))[0].facts
+    )
+
+
+def test_quick_thesis_flume_keeps_its_runs(quick):
+    _, out, summary = quick
+    for i in range(1, 5):
+        assert (out / "runs" / f"thesis_flume_case{i}.nc").stat().st_size > 10_000
+        assert (out / "runs" / f"thesis_flume_case{i}_snapshots.nc").exists()
+    assert summary["cases"]["thesis_flume"]["facts"]["cases_loaded_from_runs_dir"] == []
+
+
 def test_quick_numbers_are_physical(quick):
     _, _, summary = quick
     hs = summary["cases"]["hydrostatic"]["checks"]

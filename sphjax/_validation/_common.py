@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import json
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from .._output import to_dataset
-from .._simulate import SimulationError, prepare, simulate
+from .._output import snapshots_to_dataset, to_dataset, write_netcdf
+from .._simulate import RunResult, SimulationError, prepare, simulate
 
 
 def run_case(case, *, progress: bool = False, setup=None, params=None):
@@ -23,6 +25,53 @@ def run_case(case, *, progress: bool = False, setup=None, params=None):
             f"case {case.name!r}: {result.facts['status_reason']}", to_dataset(result)
         )
     return result, to_dataset(result)
+
+
+def run_case_cached(case, cache: Path, *, setup, progress: bool = False):
+    """``run_case``, keeping each completed run in ``cache`` so that a long validation can be
+    resumed: the records go to ``cache.with_suffix(".nc")`` and the snapshots to
+    ``<cache>_snapshots.nc``. A later call whose resolved configuration is identical loads them
+    instead of running again (its facts then carry ``loaded_from``); any other stored run is
+    replaced. Returns ``(RunResult, Dataset)``; a loaded ``RunResult`` has no final ``state``.
+    """
+    import xarray as xr
+
+    records_path = Path(cache).with_suffix(".nc")
+    snaps_path = records_path.with_name(records_path.stem + "_snapshots.nc")
+    if records_path.exists():
+        with xr.open_dataset(records_path, engine="h5netcdf") as stored:
+            ds = stored.load()
+        has_snaps = ds.attrs.get("n_snapshots_stored", 0) > 0
+        if (
+            ds.attrs.get("configuration") == case.to_json()
+            and "facts_json" in ds.attrs
+            and (snaps_path.exists() or not has_snaps)
+        ):
+            snapshots = []
+            if has_snaps:
+                with xr.open_dataset(snaps_path, engine="h5netcdf") as stored:
+                    snap_ds = stored.load()
+                snapshots = [
+                    {"time": float(t), **{k: snap_ds[k].values[i] for k in snap_ds.data_vars}}
+                    for i, t in enumerate(snap_ds.snapshot_time.values)
+                ]
+            facts = {**json.loads(ds.attrs["facts_json"]), "loaded_from": str(records_path)}
+            records = {name: ds[name].values for name in ds.data_vars}
+            result = RunResult(setup, ds.time.values, records, facts, snapshots)
+            if progress:
+                print(f"[validate] {case.name}: loaded {records_path}", file=sys.stderr)
+            return result, ds
+    result, ds = run_case(case, setup=setup, progress=progress)
+    records_path.parent.mkdir(parents=True, exist_ok=True)
+    facts = {k: v.item() if isinstance(v, np.generic) else v for k, v in result.facts.items()}
+    snap_ds = snapshots_to_dataset(result)
+    if snap_ds is not None:
+        write_netcdf(snap_ds, snaps_path)
+    stored = ds.copy()
+    stored.attrs["facts_json"] = json.dumps(facts, default=str)
+    stored.attrs["n_snapshots_stored"] = len(result.snapshots)
+    write_netcdf(stored, records_path)  # written last: its presence marks a complete entry
+    return result, ds
 
 
 def run_facts(result) -> dict:

@@ -11,6 +11,11 @@ Three of the four settings exceed the breaking limits and break at the paddle; t
 that they run to 10 s without blow-up. The rest is a point-by-point comparison with the thesis's
 stated findings (which case has the largest waves at each station, the energy ranking,
 velocities), each marked as agreeing or not, with the reason where it does not.
+
+Each completed run is kept in ``OUT/runs/thesis_flume_case{i}.nc`` (records, with the resolved
+configuration and the run facts) and ``..._snapshots.nc``; rerunning the case with the same ``OUT``
+loads the runs whose configuration is unchanged, so that an interrupted full validation (about an
+hour and a half on two CPU cores) resumes where it stopped.
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ from .._analysis import zero_crossing_heights
 from .._config import load_case
 from .._simulate import default_params, prepare
 from .._theory import breaking_checks, group_speed, piston_height
-from ._common import Timer, pyplot, run_case, run_facts, save_figure, snapshot_scatter
+from ._common import Timer, pyplot, run_case_cached, run_facts, save_figure, snapshot_scatter
 from ._report import CaseReport, markdown_table
 
 CASE_FILES = tuple(f"thesis_flume_case{i}.toml" for i in range(1, 5))
@@ -81,13 +86,22 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
     setup = prepare(cases[0], max_stroke=max(strokes), min_period=min(periods))
     runs = []
     with Timer() as timer:
-        for case in cases:
+        for i, case in enumerate(cases, start=1):
             params = default_params(case, setup.dtype)
-            result, ds = run_case(
-                case, setup=dataclasses.replace(setup, case=case, params=params), progress=progress
+            result, ds = run_case_cached(
+                case,
+                Path(out) / "runs" / f"thesis_flume_case{i}",
+                setup=dataclasses.replace(setup, case=case, params=params),
+                progress=progress,
             )
             runs.append((case, result, ds))
-    report.facts = {**run_facts(runs[0][1]), "wall_time_s": timer.seconds}
+    reused = [i + 1 for i, (_, r, _) in enumerate(runs) if "loaded_from" in r.facts]
+    report.facts = {
+        **run_facts(runs[0][1]),
+        "stepping_time_s_all_cases": sum(r.facts["stepping_time_s"] for _, r, _ in runs),
+        "cases_loaded_from_runs_dir": reused,
+        "wall_time_s": timer.seconds,
+    }
     report.check(
         "completed", "cases that ran to t_end without blow-up", len(runs), len(cases), sense="=="
     )
