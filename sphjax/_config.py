@@ -425,6 +425,10 @@ class Solver(_Section):
         density_diffusion: delta-SPH coefficient delta [-], in [0, 1]; 0 = off.
         shepard_every: apply the Shepard density filter every n steps [-], >= 0; 0 = off.
         xsph: XSPH epsilon [-], in [0, 1]; 0 = off.
+        shifting: particle-shifting coefficient A [-], in [0, 10]; 0 = off. Fluid particles
+            drift by -A h |v| grad C per unit time (Fickian shifting, Lind et al. 2012, as in
+            DualSPHysics, which uses A = 2), only along the free surface near it and not at
+            all at it; see ``sphjax._physics``.
         dtype: floating-point type of the state, "float32" or "float64".
         neighbor_skin: Verlet skin of the neighbour list as a fraction of h [-], in [0, 2].
         neighbor_capacity: capacity multiplier of the neighbour list [-], > 0 (< 1 forces
@@ -450,6 +454,7 @@ class Solver(_Section):
     density_diffusion: float = _field("float", 0.1, _FRACTION)
     shepard_every: int = _field("int", 0, _interval(0))
     xsph: float = _field("float", 0.0, _FRACTION)
+    shifting: float = _field("float", 0.0, _interval(0.0, 10.0))
     dtype: str = _field("str", "float32", _one_of("float32", "float64"))
     neighbor_skin: float = _field("float", 0.3, _interval(0.0, 2.0))
     neighbor_capacity: float = _field("float", 1.25, _POSITIVE)

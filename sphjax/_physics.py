@@ -22,7 +22,8 @@ class SPHConstants:
     h: smoothing length [m]; c0: reference speed of sound [m/s]; rho0 [kg/m^3]; gamma [-];
     b: Tait coefficient B = c0^2 rho0 / gamma [Pa]; gravity [m/s^2]; alpha: artificial
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
-    epsilon [-]; shepard_every: Shepard filter interval [steps] (0 = off); pair_block:
+    epsilon [-]; shifting: particle-shifting coefficient A [-] (0 = off); shepard_every:
+    Shepard filter interval [steps] (0 = off); pair_block:
     particles per block of the pair sums (0 = all at once, ``AUTO_BLOCK`` = chosen from the
     neighbour-list capacity, see ``resolve_pair_block``).
     """
@@ -39,6 +40,7 @@ class SPHConstants:
     xsph: float
     shepard_every: int
     pair_block: int = 0
+    shifting: float = 0.0
 
     @property
     def b(self) -> float:
@@ -207,7 +209,39 @@ def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
         w = jnp.where(valid & fluid_pair, const.kernel.w(pairs.r, const.h), 0.0)
         drift = -const.xsph * jnp.sum((m_b * w / (0.5 * (rho_a + rho_b)))[..., None] * v_ab, 1)
         drift = jnp.where(moving[:, None], drift, 0.0)
+    if const.shifting > 0.0:
+        drift = drift + jnp.where(moving[:, None], _shifting_velocity(pairs, f, const), 0.0)
     return acc, density_rate, drift
+
+
+# Free-surface thresholds of particle shifting on the position divergence div r (2 inside the
+# fluid in 2-D, about 1 at a flat free surface): below DIV_SURFACE a particle is on the surface
+# and is not shifted; below DIV_VICINITY it is near it and is shifted only along the surface.
+DIV_SURFACE = 1.5
+DIV_VICINITY = 1.9
+
+
+def _shifting_velocity(pairs: _Pairs, f, const: SPHConstants):
+    """Particle-shifting drift [m/s]: -A h |v_a| grad C_a (Fickian shifting, Lind et al. 2012;
+    the velocity-scaled coefficient of DualSPHysics, Mokos et al. 2017).
+
+    grad C_a = sum_b (m_b / rho_b) grad_a W_ab over every neighbour (walls included, so a wall
+    does not look like a free surface). Particles with div r_a = -sum_b (m_b / rho_b) r_ab .
+    grad_a W_ab below ``DIV_VICINITY`` keep only the component along the surface (normal
+    n = grad C / |grad C|, which points into the fluid there); below ``DIV_SURFACE`` none.
+    The drift moves positions only: velocity and density are not corrected (shifts are a small
+    fraction of dp per step).
+    """
+    vol_b = pairs.col("m") / pairs.col("rho")
+    grad_c = jnp.sum((vol_b * f)[..., None] * pairs.r_ab, axis=1)  # (B, 2) [1/m]
+    div_r = -jnp.sum(vol_b * pairs.r2 * f, axis=1)  # (B,) [-]
+    tiny = jnp.asarray(1e-12, grad_c.dtype)
+    speed = jnp.sqrt(pairs.own("u")[:, 0] ** 2 + pairs.own("w")[:, 0] ** 2 + tiny**2)
+    shift = -const.shifting * const.h * speed[:, None] * grad_c
+    normal = grad_c / jnp.sqrt(jnp.sum(grad_c * grad_c, axis=1, keepdims=True) + tiny)
+    along = shift - jnp.sum(shift * normal, axis=1, keepdims=True) * normal
+    shift = jnp.where((div_r < DIV_VICINITY)[:, None], along, shift)
+    return jnp.where((div_r < DIV_SURFACE)[:, None], 0.0, shift)
 
 
 def shepard_filter(position, density, idx, active, mass, is_fluid, const):
@@ -256,6 +290,7 @@ def constants_from_case(case) -> SPHConstants:
         delta=s.density_diffusion,
         xsph=s.xsph,
         shepard_every=s.shepard_every,
+        shifting=s.shifting,
         pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
     )
 

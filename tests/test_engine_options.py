@@ -1,5 +1,5 @@
 """Geometry with a beach, solver options (cubic kernel, Shepard filter, XSPH, laminar
-viscosity), particle snapshots, and blow-up reporting."""
+viscosity, particle shifting), particle snapshots, and blow-up reporting."""
 
 import math
 
@@ -87,8 +87,9 @@ def test_runs_sharing_a_setup_compile_once():
         {"shepard_every": 10, "density_diffusion": 0.0},
         {"xsph": 0.5, "laminar_viscosity": 1e-4},
         {"integrator": "verlet"},
+        {"shifting": 2.0},
     ],
-    ids=["cubic", "shepard", "xsph+laminar", "verlet"],
+    ids=["cubic", "shepard", "xsph+laminar", "verlet", "shifting"],
 )
 def test_solver_options_keep_a_still_tank_hydrostatic(solver):
     result = simulate(prepare(_case(solver=solver)))
@@ -159,7 +160,13 @@ def test_pair_blocks_agree_with_one_pass(block):
     from sphjax._physics import compute_rates, make_hydrostatic_density, shepard_filter
 
     case = _case(
-        solver={"dtype": "float64", "xsph": 0.5, "laminar_viscosity": 1e-6, "pair_block": 0}
+        solver={
+            "dtype": "float64",
+            "xsph": 0.5,
+            "laminar_viscosity": 1e-6,
+            "shifting": 2.0,
+            "pair_block": 0,
+        }
     )
     setup = prepare(case)
     lay, const = setup.layout, setup.const
