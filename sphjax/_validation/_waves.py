@@ -44,7 +44,8 @@ class WaveSpec:
     period: T [s]; height: target H [m]; depth: d [m]; dp [m]; gauges: gauge positions in
     wavelengths from the paddle; probe_at: x of the velocity probes [wavelengths]; probe_z:
     probe depths as fractions of d below still water; energy_region: (x0, x1) [wavelengths];
-    n_periods: steady periods every gauge must see [-]; alpha: artificial viscosity [-].
+    n_periods: steady periods every gauge must see [-]; alpha: artificial viscosity [-];
+    solver: further ``[solver]`` settings as (key, value) pairs (none in the validation cases).
     """
 
     period: float
@@ -57,6 +58,7 @@ class WaveSpec:
     probe_z: tuple[float, float] = (0.25, 0.5)
     n_periods: float = 4.0
     alpha: float = 0.003
+    solver: tuple[tuple[str, object], ...] = ()
 
     @property
     def name(self) -> str:
@@ -99,7 +101,7 @@ class WaveSpec:
                     "snapshot_dt": 5 * output_dt,
                     "progress": False,
                 },
-                "solver": {"artificial_viscosity": self.alpha},
+                "solver": {"artificial_viscosity": self.alpha, **dict(self.solver)},
             }
         )
 

@@ -1,27 +1,47 @@
 """A full-mode regular-wave case at another particle spacing.
 
     python experiments/validation/intermediate/regular_wave_at_dp.py DP OUT.json [CASE]
+        [--gauges X,X,...] [--set solver.KEY=VALUE ...]
 
 The full mode of ``sphjax validate`` runs its three regular-wave cases (CASE = 1, 2, 3:
 T = 0.8, 1.0, 1.2 s; default 1) at dp = 0.005 m (H/dp = 8). This script runs the same tank,
 gauges and measurements (``sphjax._validation._waves.measure``) at DP [m], e.g. 0.01 m
 (H/dp = 4), prints the headline numbers and writes them to OUT.json. It is an intermediate
-point between the quick mode (H/dp = 2) and the full mode, not a check.
+point between the quick mode (H/dp = 2) and the full mode, not a check. ``--gauges`` replaces
+the gauge positions [wavelengths] (a shorter tank: the last gauge sets its length), ``--set``
+adds ``[solver]`` settings.
 """
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import json
 import sys
 
+from sphjax._config import parse_set_arguments
 from sphjax._validation import _waves
 
 
 def main(argv: list[str]) -> int:
-    dp, out_path = float(argv[0]), argv[1]
-    index = int(argv[2]) if len(argv) > 2 else 1
-    spec = dataclasses.replace(_waves.REGULAR["full"][index - 1], dp=dp)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("dp", type=float)
+    parser.add_argument("out")
+    parser.add_argument("case", type=int, nargs="?", default=1, choices=(1, 2, 3))
+    parser.add_argument("--gauges", help="gauge positions [wavelengths], comma-separated")
+    parser.add_argument("--set", action="append", default=[], metavar="solver.KEY=VALUE")
+    args = parser.parse_args(argv)
+    spec = dataclasses.replace(_waves.REGULAR["full"][args.case - 1], dp=args.dp)
+    if args.gauges:
+        spec = dataclasses.replace(spec, gauges=tuple(float(g) for g in args.gauges.split(",")))
+    overrides = parse_set_arguments(args.set)
+    for key in overrides:
+        if not key.startswith("solver."):
+            parser.error(f"--set {key}: only solver.KEY settings are allowed here")
+    spec = dataclasses.replace(
+        spec, solver=tuple((k.split(".", 1)[1], v) for k, v in overrides.items())
+    )
+    out_path = args.out
     case = spec.case()
     print(f"{spec.name}: tank {case.tank.length:g} m, t_end {case.run.t_end:g} s", flush=True)
     m = _waves.measure(spec, progress=True)
