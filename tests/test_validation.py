@@ -158,12 +158,25 @@ def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
     )
 
 
-def test_quick_thesis_flume_keeps_its_runs(quick):
+def test_quick_validation_resumes_from_its_stored_runs(quick, tmp_path):
+    """A second validation into a directory holding the first one's runs loads them, says so,
+    and reports the same numbers."""
+    import shutil
+
+    from sphjax._validation import validate
+
     _, out, summary = quick
     for i in range(1, 5):
         assert (out / "runs" / f"thesis_flume_case{i}.nc").stat().st_size > 10_000
         assert (out / "runs" / f"thesis_flume_case{i}_snapshots.nc").exists()
-    assert summary["cases"]["thesis_flume"]["facts"]["cases_loaded_from_runs_dir"] == []
+    assert all("runs_loaded" not in c["facts"] for c in summary["cases"].values())
+    shutil.copytree(out / "runs", tmp_path / "runs")
+    again = validate(tmp_path, quick=True, cases=["dam_break", "thesis_flume"], progress=False)
+    for name, n_runs in (("dam_break", 1), ("thesis_flume", 4)):
+        case = again["cases"][name]
+        assert len(case["facts"]["runs_loaded"]) == n_runs
+        assert case["checks"] == summary["cases"][name]["checks"]
+    assert "Runs loaded from an earlier run" in (tmp_path / "report.md").read_text()
 
 
 def test_quick_numbers_are_physical(quick):

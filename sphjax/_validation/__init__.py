@@ -3,6 +3,13 @@
 Each case is a module with ``validate(mode, out, progress) -> CaseReport``; :data:`CASE_NAMES` lists
 them in report order. ``mode`` is "quick" (coarse, a few minutes in all, run by the test suite)
 or "full" (the resolutions and tolerances of the validation issue).
+
+Every case but the hydrostatic tank (which needs the final particle state) keeps each completed
+run in ``OUT/runs/<case name>.nc`` (the records, the resolved configuration and the run facts)
+and ``OUT/runs/<case name>_snapshots.nc``. Running the validation again with the same ``OUT``
+loads a stored run whose resolved configuration is unchanged instead of running it again, and
+the report says which runs were loaded: an interrupted full validation (hours on a CPU)
+resumes where it stopped. Delete ``OUT/runs`` to run everything afresh.
 """
 
 from __future__ import annotations
@@ -13,6 +20,7 @@ import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from . import _common
 from ._report import CaseReport, Check, write_report
 
 MODES = ("quick", "full")
@@ -62,8 +70,18 @@ def validate(
     for name in selected:
         if progress:
             print(f"[validate {mode}] {name} ...", file=sys.stderr, flush=True)
+        _common.LOADED_RUNS.clear()
         try:
             report = _case_function(name)(mode, out, progress=progress)
+            if _common.LOADED_RUNS:
+                report.facts["runs_loaded"] = list(_common.LOADED_RUNS)
+                report.notes.append(
+                    "Runs loaded from an earlier run of this validation (same resolved "
+                    "configuration), not run again: "
+                    + ", ".join(f"`{p}`" for p in _common.LOADED_RUNS)
+                    + ". Their wall time here is the loading time; the stepping time of each "
+                    "is in its stored facts."
+                )
         except KeyboardInterrupt:
             reports.append(CaseReport(key=name, title=name, error="interrupted by the user"))
             break

@@ -40,7 +40,7 @@ from .._theory import (
     iribarren,
     piston_height,
 )
-from ._common import Timer, pyplot, run_case, run_facts, snapshot_scatter
+from ._common import Timer, pyplot, run_case_cached, run_facts, snapshot_scatter
 from ._report import CaseReport, markdown_table
 
 DEPTH, PERIOD, FLAT, SLOPE_LENGTH = 0.2, 1.5, 1.0, 6.0
@@ -163,7 +163,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         case = build_case(label, slope, amplitude, mode)
         pred = predicted_types(slope, amplitude)
         with Timer() as timer:
-            result, _ = run_case(case, progress=progress)
+            result, _ = run_case_cached(case, Path(out) / "runs" / case.name, progress=progress)
         wall += timer.seconds
         write_netcdf(
             snapshots_to_dataset(result),

@@ -27,16 +27,21 @@ def run_case(case, *, progress: bool = False, setup=None, params=None):
     return result, to_dataset(result)
 
 
-def run_case_cached(case, cache: Path, *, setup, progress: bool = False):
+LOADED_RUNS: list[str] = []  # records files loaded by run_case_cached (cleared per case)
+
+
+def run_case_cached(case, cache: Path, *, setup=None, progress: bool = False):
     """``run_case``, keeping each completed run in ``cache`` so that a long validation can be
-    resumed: the records go to ``cache.with_suffix(".nc")`` and the snapshots to
+    resumed: the records go to ``<cache>.nc`` and the snapshots to
     ``<cache>_snapshots.nc``. A later call whose resolved configuration is identical loads them
-    instead of running again (its facts then carry ``loaded_from``); any other stored run is
+    instead of running again (its facts then carry ``loaded_from``, and the path is added to
+    ``LOADED_RUNS``); any other stored run is
     replaced. Returns ``(RunResult, Dataset)``; a loaded ``RunResult`` has no final ``state``.
     """
     import xarray as xr
 
-    records_path = Path(cache).with_suffix(".nc")
+    setup = prepare(case) if setup is None else setup
+    records_path = Path(f"{cache}.nc")  # not with_suffix: names hold dots ("dp0.02")
     snaps_path = records_path.with_name(records_path.stem + "_snapshots.nc")
     if records_path.exists():
         with xr.open_dataset(records_path, engine="h5netcdf") as stored:
@@ -58,6 +63,7 @@ def run_case_cached(case, cache: Path, *, setup, progress: bool = False):
             facts = {**json.loads(ds.attrs["facts_json"]), "loaded_from": str(records_path)}
             records = {name: ds[name].values for name in ds.data_vars}
             result = RunResult(setup, ds.time.values, records, facts, snapshots)
+            LOADED_RUNS.append(str(records_path))
             if progress:
                 print(f"[validate] {case.name}: loaded {records_path}", file=sys.stderr)
             return result, ds

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .._config import Case
-from ._common import Timer, pyplot, run_case, run_facts, save_figure, snapshot_scatter
+from ._common import Timer, pyplot, run_case_cached, run_facts, save_figure, snapshot_scatter
 from ._report import CaseReport, markdown_table
 
 REFERENCE = "martin_moyce_1952.csv"
@@ -107,7 +107,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         ),
     )
     with Timer() as timer:
-        result, _ = run_case(case, progress=progress)
+        result, _ = run_case_cached(case, Path(out) / "runs" / case.name, progress=progress)
     t, x = front_positions(result)
     t_sph, z_sph = n * t * math.sqrt(result.setup.const.gravity / WIDTH), x / WIDTH
     t_ref, z_ref = load_reference()

@@ -12,10 +12,9 @@ that they run to 10 s without blow-up. The rest is a point-by-point comparison w
 stated findings (which case has the largest waves at each station, the energy ranking,
 velocities), each marked as agreeing or not, with the reason where it does not.
 
-Each completed run is kept in ``OUT/runs/thesis_flume_case{i}.nc`` (records, with the resolved
-configuration and the run facts) and ``..._snapshots.nc``; rerunning the case with the same ``OUT``
-loads the runs whose configuration is unchanged, so that an interrupted full validation (about an
-hour and a half on two CPU cores) resumes where it stopped.
+Each completed run is kept in ``OUT/runs/`` (see ``sphjax._validation``), so that an
+interrupted full validation (about an hour and a half for these four on two CPU cores) resumes
+where it stopped.
 """
 
 from __future__ import annotations
@@ -95,11 +94,9 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
                 progress=progress,
             )
             runs.append((case, result, ds))
-    reused = [i + 1 for i, (_, r, _) in enumerate(runs) if "loaded_from" in r.facts]
     report.facts = {
         **run_facts(runs[0][1]),
         "stepping_time_s_all_cases": sum(r.facts["stepping_time_s"] for _, r, _ in runs),
-        "cases_loaded_from_runs_dir": reused,
         "wall_time_s": timer.seconds,
     }
     report.check(

@@ -25,13 +25,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 
 from .._analysis import first_harmonic, steady_window
 from .._config import Case
 from .._theory import group_speed, linear_velocity_amplitudes, wavenumber
-from ._common import Timer, pyplot, run_case, run_facts, save_figure, snapshot_scatter
+from ._common import (
+    Timer,
+    pyplot,
+    run_case,
+    run_case_cached,
+    run_facts,
+    save_figure,
+    snapshot_scatter,
+)
 from ._report import CaseReport, markdown_table
 
 RAMP_PERIODS = 2.0
@@ -131,13 +140,20 @@ CONVERGENCE_DP = {"quick": (0.05, 0.04, 0.02), "full": (0.02, 0.01, 0.005)}
 _RESULTS: dict = {}  # WaveSpec -> measurements, so convergence reuses the regular-wave runs
 
 
-def measure(spec: WaveSpec, progress: bool = False) -> dict:
-    """Run ``spec`` and measure heights, wavelength, velocities, decay and energy."""
+def measure(spec: WaveSpec, progress: bool = False, runs_dir=None) -> dict:
+    """Run ``spec`` and measure heights, wavelength, velocities, decay and energy.
+
+    runs_dir: keep the run there (and reuse a stored run of the same configuration), see
+    ``run_case_cached``; None runs it afresh.
+    """
     if spec in _RESULTS:
         return _RESULTS[spec]
     case = spec.case()
     with Timer() as timer:
-        result, ds = run_case(case, progress=progress)
+        if runs_dir is None:
+            result, ds = run_case(case, progress=progress)
+        else:
+            result, ds = run_case_cached(case, Path(runs_dir) / case.name, progress=progress)
     config = case.to_dict()
     wl, period, depth = spec.wavelength, spec.period, spec.depth
     k, sigma = 2 * math.pi / wl, 2 * math.pi / period
@@ -250,7 +266,7 @@ def validate_regular(mode: str, out, progress: bool = False) -> CaseReport:
     rows, wall = [], 0.0
     plt = pyplot()
     for i, spec in enumerate(specs):
-        m = measure(spec, progress)
+        m = measure(spec, progress, Path(out) / "runs")
         wall += m["wall_time_s"]
         tag = f"case{i + 1}"
         lo_hi = (1.0, 1.5) if mode == "quick" else (1.0, 2.0)
@@ -417,7 +433,7 @@ def validate_convergence(mode: str, out, progress: bool = False) -> CaseReport:
     )
     errors, wall, rows = [], 0.0, []
     for dp in dps:
-        m = measure(dataclasses.replace(base, dp=dp), progress)
+        m = measure(dataclasses.replace(base, dp=dp), progress, Path(out) / "runs")
         wall += m["wall_time_s"]
         x_l = m["gauge_x"] / m["wavelength_theory"]
         g = int(np.argmin(np.abs(x_l - 1.0)))
