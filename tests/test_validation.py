@@ -147,6 +147,19 @@ def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
     assert [s["time"] for s in loaded.snapshots] == [s["time"] for s in fresh.snapshots]
     np.testing.assert_allclose(loaded.snapshots[-1]["x"], fresh.snapshots[-1]["x"], rtol=1e-6)
     np.testing.assert_array_equal(loaded.snapshots[-1]["active"], fresh.snapshots[-1]["active"])
+    # A run stored before a solver key existed (here: without "shifting") still matches: the
+    # missing key takes its default, which is the behaviour from before it existed.
+    import json
+
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "tiny.nc", engine="h5netcdf") as stored:
+        older = stored.load()
+    config = json.loads(older.attrs["configuration"])
+    del config["solver"]["shifting"]
+    older.attrs["configuration"] = json.dumps(config)
+    older.to_netcdf(tmp_path / "tiny.nc", engine="h5netcdf")
+    assert "loaded_from" in run_case_cached(case, tmp_path / "tiny", setup=setup)[0].facts
     # A changed configuration is run again, and replaces the stored run.
     longer = load_case(
         experiments_dir() / "tiny_flume.toml", {"run.t_end": 0.6, "run.snapshot_dt": 0.2}

@@ -27,6 +27,22 @@ def run_case(case, *, progress: bool = False, setup=None, params=None):
     return result, to_dataset(result)
 
 
+def _same_configuration(stored: str | None, case) -> bool:
+    """Whether a stored resolved configuration (JSON) describes ``case``. The stored one is
+    resolved again first, so that a key added to sphjax since (with its default, the behaviour
+    before the key existed) does not count as a difference."""
+    from .._config import Case
+
+    if stored is None:
+        return False
+    try:
+        data = json.loads(stored)
+        data.get("wavemaker", {}).pop("resolved_stroke", None)  # derived, not a key
+        return Case.from_dict(data).to_json() == case.to_json()
+    except Exception:  # a key since removed or renamed, or a value no longer allowed
+        return False
+
+
 LOADED_RUNS: list[str] = []  # records files loaded by run_case_cached (cleared per case)
 
 
@@ -48,7 +64,7 @@ def run_case_cached(case, cache: Path, *, setup=None, progress: bool = False):
             ds = stored.load()
         has_snaps = ds.attrs.get("n_snapshots_stored", 0) > 0
         if (
-            ds.attrs.get("configuration") == case.to_json()
+            _same_configuration(ds.attrs.get("configuration"), case)
             and "facts_json" in ds.attrs
             and (snaps_path.exists() or not has_snaps)
         ):
