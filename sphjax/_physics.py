@@ -127,6 +127,11 @@ def _blocked(body, table, idx, block: int):
     n = table.shape[0]
     if block <= 0 or block >= n:
         return body(table, idx)
+    # Under reverse mode, each block's pair terms are recomputed in the backward pass rather
+    # than stored for all blocks: the recomputation stays in cache, where the stored (N, K)
+    # residuals of every pair term would stream through memory (the gradient of the rates
+    # measured 1.5x faster at 6.9k particles on 2 cores; values are unchanged).
+    body = jax.checkpoint(body)
     n_blocks = -(-n // block)
     pad = n_blocks * block - n
     rows = jnp.concatenate([table, jnp.broadcast_to(table[:1], (pad, table.shape[1]))])
