@@ -580,6 +580,15 @@ class Case:
             )
         return out
 
+    @classmethod
+    def from_resolved(cls, data: Mapping[str, Any]) -> Case:
+        """The case of a :meth:`to_dict` (``resolved=True``) mapping, such as the
+        ``configuration`` stored in a run's Dataset: the derived entries are dropped and the
+        rest validated as by :meth:`from_dict` (keys added since take their defaults)."""
+        data = {k: dict(v) if isinstance(v, Mapping) else v for k, v in data.items()}
+        data.get("wavemaker", {}).pop("resolved_stroke", None)
+        return cls.from_dict(data)
+
     def to_json(self, resolved: bool = True, indent: int | None = 2) -> str:
         """:meth:`to_dict` as a JSON string."""
         return json.dumps(self.to_dict(resolved=resolved), indent=indent)

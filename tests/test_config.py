@@ -493,3 +493,17 @@ def test_json_round_trip(case_file, source):
     )
     with pytest.raises(CaseError, match="unknown key 'wavemaker.resolved_stroke'"):
         Case.from_dict(case.to_dict())
+
+
+def test_a_resolved_configuration_reads_back():
+    from pathlib import Path
+
+    case = load_case(Path(__file__).resolve().parents[1] / "experiments" / "default.toml")
+    data = json.loads(case.to_json())  # as stored in a run's Dataset: resolved_stroke included
+    assert "resolved_stroke" in data["wavemaker"]
+    assert Case.from_resolved(data) == case
+    del data["solver"]["shifting"]  # stored before the key existed: the default fills in
+    assert Case.from_resolved(data) == case
+    data["solver"]["no_such_key"] = 1.0
+    with pytest.raises(CaseError, match="no_such_key"):
+        Case.from_resolved(data)

@@ -36,9 +36,7 @@ def _same_configuration(stored: str | None, case) -> bool:
     if stored is None:
         return False
     try:
-        data = json.loads(stored)
-        data.get("wavemaker", {}).pop("resolved_stroke", None)  # derived, not a key
-        return Case.from_dict(data).to_json() == case.to_json()
+        return Case.from_resolved(json.loads(stored)).to_json() == case.to_json()
     except Exception:  # a key since removed or renamed, or a value no longer allowed
         return False
 

@@ -17,7 +17,7 @@ import json
 import sys
 import time
 
-from sphjax._analysis import first_harmonic, steady_window
+from sphjax._analysis import first_harmonic, steady_height
 from sphjax._validation import _waves
 from sphjax._validation._common import run_case
 
@@ -51,12 +51,13 @@ def run_variant(name: str, dp: float) -> dict:
     t0 = time.time()
     result, ds = run_case(case)
     config, times = case.to_dict(), ds.time.values
-    heights = []
-    for g, x in enumerate(ds.gauge_x.values):
-        start, stop = steady_window(config, float(x), float(times[-1]))
-        sel = (times >= start) & (times <= stop)
-        amp = first_harmonic(times[sel], ds.eta.values[sel, g], spec.period)[0]
-        heights.append(round(2 * amp / spec.height, 4))
+    heights = [
+        round(
+            steady_height(config, times, ds.eta.values[:, g], float(x), spec.period) / spec.height,
+            4,
+        )
+        for g, x in enumerate(ds.gauge_x.values)
+    ]
     sel = times > 3 * spec.period
     paddle_amp = first_harmonic(times[sel], ds.paddle_x.values[sel], spec.period)[0]
     stroke = case.wavemaker.resolved_stroke(spec.depth)
