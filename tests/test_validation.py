@@ -81,9 +81,36 @@ def test_breaking_measures_detect_an_overhang():
     m = _beach.breaking_measures(snap, slope, dp, height=0.1)
     assert m["overturn"] == pytest.approx(0.12, abs=1.01 * dp)  # 6 columns, +-1 from binning
     assert m["crest_ratio"] == 0.0
-    assert _beach.classify(m["overturn"], 0.0, 0.1, dp) == "plunging"
+    assert _beach.classify(m["overturn"], 1.2, 0.1, dp) == "plunging"
     assert _beach.classify(0.0, 1.2, 0.1, dp) == "spilling"
-    assert _beach.classify(0.0, 0.5, 0.1, dp) == "surging"
+    # A crest that outruns the wave only in water shallower than H: surging, jet or not.
+    assert _beach.classify(m["overturn"], 0.5, 0.1, dp) == "surging"
+
+
+def test_crest_ratio_is_split_by_still_water_depth():
+    """B counts where the still-water depth >= H/2; B_seaward only where it is >= H."""
+    dp, slope, height = 0.01, 1 / 8, 0.06
+    x_shore = _beach.FLAT + _beach.DEPTH / slope  # 2.6 m
+    xs = np.arange(0.6, x_shore, dp)
+    cols = [(x, z) for x in xs for z in np.arange(_beach.bed_z(x, slope) + dp / 2, 0.0, dp)]
+    x, z = np.array(cols).T
+    u = np.zeros(len(x))
+
+    def ratios(x_fast):  # one column's top particle at 2 m/s; sqrt(g h) is below 1.4 m/s
+        top = np.flatnonzero(np.isclose(x, x_fast))
+        fast = u.copy()
+        fast[top[np.argmax(z[top])]] = 2.0
+        snap = {"x": x, "z": z, "u": fast, "active": np.ones(len(x), bool)}
+        return _beach.breaking_measures(snap, slope, dp, height)
+
+    shallow = xs[np.argmin(np.abs(xs - (x_shore - 0.75 * height / slope)))]  # h = 0.75 H
+    m = ratios(shallow)
+    assert m["crest_ratio"] > 1.0 and m["crest_ratio_x"] == pytest.approx(shallow)
+    assert m["crest_ratio_seaward"] == 0.0 and m["crest_ratio_flat"] == 0.0
+    m = ratios(xs[np.argmin(np.abs(xs - 0.8))])  # over the flat bed
+    assert m["crest_ratio_seaward"] == m["crest_ratio_flat"] == m["crest_ratio"] > 1.0
+    onset = _beach.breaking_onset([1.0, 2.0], [{"crest_ratio": 0.5}, m], slope)
+    assert onset["time"] == 2.0 and onset["depth"] == pytest.approx(_beach.DEPTH)
 
 
 def test_beach_predictions_match_the_thesis_tables():

@@ -70,17 +70,21 @@ def validate(
     for name in selected:
         if progress:
             print(f"[validate {mode}] {name} ...", file=sys.stderr, flush=True)
-        _common.LOADED_RUNS.clear()
         try:
-            report = _case_function(name)(mode, out, progress=progress)
-            if _common.LOADED_RUNS:
-                report.facts["runs_loaded"] = list(_common.LOADED_RUNS)
+            with _common.recording_loaded_runs() as loaded:
+                report = _case_function(name)(mode, out, progress=progress)
+            if loaded:
+                report.facts["runs_loaded"] = [run["path"] for run in loaded]
+                stepped = [run["stepping_time_s"] or 0.0 for run in loaded]
                 report.notes.append(
                     "Runs loaded from an earlier run of this validation (same resolved "
                     "configuration), not run again: "
-                    + ", ".join(f"`{p}`" for p in _common.LOADED_RUNS)
-                    + ". Their wall time here is the loading time; the stepping time of each "
-                    "is in its stored facts."
+                    + ", ".join(
+                        f"`{run['path']}` ({t:.0f} s of stepping when it ran)"
+                        for run, t in zip(loaded, stepped, strict=True)
+                    )
+                    + f". The wall time above is the loading time; stepping them took "
+                    f"{sum(stepped):.0f} s when they ran."
                 )
         except KeyboardInterrupt:
             reports.append(CaseReport(key=name, title=name, error="interrupted by the user"))

@@ -6,20 +6,31 @@ height H with Grilli et al.'s slope parameter S0 = 1.521 s / sqrt(H / d) (as the
 with the surf similarity xi0 = s / sqrt(H0 / L0), H0 the deep-water height (H over the linear
 shoaling coefficient).
 
-The breaker type observed in the run comes from two measured quantities, taken from particle
-snapshots every T / 30 where the still-water depth is at least H / 2 (seaward of the swash
-zone), more than 0.5 m from the paddle and from the end wall:
+The breaker type observed in the run comes from measured quantities, taken from particle
+snapshots every T / 30 more than 0.5 m from the paddle and from the end wall:
 
 - overturn length J: in columns of width dp, fluid lying above an air gap taller than 3 dp
   (with at least two particles above it, the gap above z = -H/2 so that voids deep in the
   disordered fluid do not count) marks an overhanging crest; J is the horizontal
-  extent of the longest run of such columns, its largest value over the run;
+  extent of the longest run of such columns, its largest value over the run (where the
+  still-water depth is at least H / 2, so that the swash zone is left out);
 - crest speed ratio B: the shoreward speed of the highest particle of each column over the
-  local shallow-water wave speed sqrt(g h), h the local water depth; its largest value.
+  local shallow-water wave speed sqrt(g h), h the local water depth (B >= 1: the crest
+  outruns the wave, the kinematic breaking criterion). B_seaward is its largest value where
+  the still-water depth is at least the wave height H, B_flat over the flat bed;
+- breaking onset: the first snapshot with B >= 1 (depth at least H / 2), its position x_b and
+  the still-water depth h_b there.
 
-Observed type: **plunging** if J >= max(3 dp, 0.5 H) (a jet overturns ahead of the crest by at
-least half the wave height); otherwise **spilling** if B >= 1 (the crest outruns the wave
-and breaks without a jet); otherwise **surging** (no breaking before the shoreline).
+Observed type: **surging** if B_seaward < 1: the wave reaches water shallower than its own
+height before its crest outruns it, so it breaks, if at all, on the shoreline (a breaker
+index H / h_b above 1, beyond the 0.78 of McCowan for spilling and the 0.8-1.2 of plunging
+breakers on slopes up to 1:10, Weggel 1972; table 4.2's collapsing-surging class);
+otherwise **plunging** if J >= max(3 dp, 0.5 H) (a jet overturns ahead of the crest by at
+least half the wave height); otherwise **spilling** (the crest breaks without such a jet).
+
+The breaking is chaotic and these measures are sampled: two full runs (dp = 0.01 m) at code
+versions with the same physics gave J max = 0.02 and 0.04 m on the 1:8 slope and 0.06 and
+0.05 m on the 1:15 slope, against 0.5 H = 0.032 and 0.063 m.
 """
 
 from __future__ import annotations
@@ -104,8 +115,12 @@ def bed_z(x, slope):
 
 
 def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
-    """Overturn length J [m] and crest speed ratio B [-] of one snapshot (see module doc);
-    height: the generated wave height H [m] (air gaps count above z = -H/2 only)."""
+    """Breaking measures of one snapshot (see module doc): overturn length J [m]
+    ("overturn"), crest speed ratios B [-] where the still-water depth is at least H / 2
+    ("crest_ratio"), at least H ("crest_ratio_seaward") and over the flat bed
+    ("crest_ratio_flat"), and the positions [m] of the shoreward end of the longest overhang
+    ("overturn_x", NaN if none) and of the column with the largest B ("crest_ratio_x");
+    height: the generated wave height H [m]."""
     active = snap["active"].astype(bool)
     x, z, u = snap["x"][active], snap["z"][active], snap["u"][active]
     x_shore = FLAT + DEPTH / slope  # still-water shoreline
@@ -120,7 +135,7 @@ def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
     col, z, u, x = col[order], z[order], u[order], x[order]
     starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
     ends = np.r_[starts[1:], len(col)]
-    overhang, ratios, cols = [], [], []
+    overhang, ratios, cols, col_x = [], [], [], []
     for a, b in zip(starts, ends, strict=True):
         zc = z[a:b]
         gaps = np.diff(zc)
@@ -129,21 +144,46 @@ def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
         h = zc[-1] - float(bed_z(x[b - 1], slope))
         ratios.append(max(u[b - 1], 0.0) / math.sqrt(GRAVITY * max(h, dp)) if h > 2 * dp else 0.0)
         cols.append(col[a])
+        col_x.append(x[b - 1])
     # Longest run of adjacent overhanging columns.
     best = run = 0
-    prev = None
-    for c, o in zip(cols, overhang, strict=True):
+    prev, best_x = None, float("nan")
+    for c, o, xc in zip(cols, overhang, col_x, strict=True):
         run = run + 1 if o and prev is not None and c == prev + 1 and run > 0 else (1 if o else 0)
-        best = max(best, run)
+        if run > best:
+            best, best_x = run, xc
         prev = c
-    return {"overturn": best * dp, "crest_ratio": max(ratios) if ratios else 0.0}
+    ratios, col_x = np.asarray(ratios, float), np.asarray(col_x, float)
+    seaward = col_x < x_shore - height / slope  # still-water depth >= H
+
+    def largest(mask):
+        return float(ratios[mask].max()) if mask.any() else 0.0
+
+    return {
+        "overturn": best * dp,
+        "overturn_x": best_x,
+        "crest_ratio": largest(np.ones(len(ratios), bool)),
+        "crest_ratio_seaward": largest(seaward),
+        "crest_ratio_flat": largest(col_x < FLAT),
+        "crest_ratio_x": float(col_x[np.argmax(ratios)]) if len(ratios) else float("nan"),
+    }
 
 
-def classify(overturn: float, crest_ratio: float, height: float, dp: float) -> str:
-    """The observed breaker type from J [m] and B [-] (module doc)."""
-    if overturn >= max(3 * dp, 0.5 * height):
-        return "plunging"
-    return "spilling" if crest_ratio >= 1.0 else "surging"
+def classify(overturn: float, crest_ratio_seaward: float, height: float, dp: float) -> str:
+    """The observed breaker type from J [m] and B_seaward [-] (module doc)."""
+    if crest_ratio_seaward < 1.0:
+        return "surging"
+    return "plunging" if overturn >= max(3 * dp, 0.5 * height) else "spilling"
+
+
+def breaking_onset(times, measures, slope: float) -> dict:
+    """Time [s], position x_b [m] and still-water depth h_b [m] of the first snapshot whose
+    crest speed ratio B reaches 1 (NaN if none)."""
+    for t, m in zip(times, measures, strict=True):
+        if m["crest_ratio"] >= 1.0:
+            x_b = m["crest_ratio_x"]
+            return {"time": float(t), "x": x_b, "depth": float(-bed_z(x_b, slope))}
+    return {"time": float("nan"), "x": float("nan"), "depth": float("nan")}
 
 
 def validate(mode: str, out, progress: bool = False) -> CaseReport:
@@ -154,11 +194,13 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         summary=(
             f"Depth {DEPTH:g} m, T = {PERIOD:g} s, {FLAT:g} m flat then {SLOPE_LENGTH:g} m of "
             f"slope; dp = {dp:g} m; artificial viscosity {SOLVER['artificial_viscosity']:g}. "
-            "Observed type from the overturn length J and the crest speed ratio B "
-            "(plunging: J >= max(3 dp, 0.5 H); spilling: B >= 1; else surging)."
+            "Observed type from the crest speed ratio B where the still-water depth is at "
+            "least H (B_seaward) and the overturn length J (surging: B_seaward < 1; else "
+            "plunging: J >= max(3 dp, 0.5 H); else spilling); see the module doc of "
+            "sphjax/_validation/_beach.py for the measures."
         ),
     )
-    rows, wall, plt = [], 0.0, pyplot()
+    rows, outcomes, wall, plt = [], [], 0.0, pyplot()
     for label, slope, amplitude, thesis_type in BEACHES:
         case = build_case(label, slope, amplitude, mode)
         pred = predicted_types(slope, amplitude)
@@ -172,7 +214,11 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         measures = [breaking_measures(s, slope, dp, pred["height"]) for s in result.snapshots]
         overturn = np.array([m["overturn"] for m in measures])
         ratio = np.array([m["crest_ratio"] for m in measures])
-        observed = classify(float(overturn.max()), float(ratio.max()), pred["height"], dp)
+        seaward = max(m["crest_ratio_seaward"] for m in measures)
+        flat = max(m["crest_ratio_flat"] for m in measures)
+        onset = breaking_onset([s["time"] for s in result.snapshots], measures, slope)
+        observed = classify(float(overturn.max()), seaward, pred["height"], dp)
+        outcomes.append((label, pred, observed, flat, onset))
         tag = label.replace(":", "_")
         report.check(
             f"slope_{tag}_completed",
@@ -202,13 +248,18 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
                 thesis_type,
                 float(overturn.max()),
                 float(ratio.max()),
+                seaward,
+                flat,
+                onset["x"],
+                onset["depth"],
+                pred["height"] / onset["depth"],
                 observed,
                 result.facts["n_escaped"],
             ]
         )
         report.figures.append(
             (
-                _snapshot_figure(plt, out, result, overturn, ratio, label, dp),
+                _snapshot_figure(plt, out, result, measures, label, dp, pred["height"]),
                 f"Slope {label}: snapshots through breaking",
             )
         )
@@ -226,6 +277,11 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
                 "thesis type",
                 "J max [m]",
                 "B max",
+                "B seaward",
+                "B flat bed",
+                "onset x_b [m]",
+                "onset h_b [m]",
+                "H / h_b",
                 "observed",
                 "escaped",
             ],
@@ -233,6 +289,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
             3,
         )
     )
+    report.notes.extend(_explanations(outcomes, dp))
     if mode == "quick":
         report.notes.append(
             "Quick mode (5 particles deep) reports the observed types without asserting them: "
@@ -242,16 +299,52 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
     return report
 
 
-def _snapshot_figure(plt, out, result, overturn, ratio, label, dp) -> str:
-    """Four snapshots around the moment of strongest breaking, zoomed on the breaker."""
+def _explanations(outcomes, dp: float) -> list[str]:
+    """Notes that explain, from the measured numbers, where the observed type departs from
+    Grilli's prediction."""
+    notes = []
+    early = [(label, pred, flat, onset) for label, pred, _, flat, onset in outcomes if flat >= 1]
+    if early:
+        listed = ", ".join(
+            f"{label} (B = {flat:.2f} over the flat bed; first breaking at x = {onset['x']:.2f} m, "
+            f"h = {onset['depth']:.3f} m)"
+            for label, _, flat, onset in early
+        )
+        notes.append(
+            f"Waves break before they reach the slope at {listed}. Grilli's S0 (from solitary "
+            "waves shoaling on a slope) assumes the wave is shaped by the slope before it "
+            "breaks; a wave that arrives already breaking at the toe breaks the same way on "
+            "any slope, so the observed type there reflects the generated wave (H/d = "
+            f"{early[0][1]['relative_height']:.2f} from Biesel at these strokes) more than "
+            "the slope."
+        )
+    for label, pred, observed, _, _ in outcomes:
+        if observed != pred["grilli"]:
+            notes.append(
+                f"Slope {label}: observed {observed}, Grilli predicts {pred['grilli']} "
+                f"(S0 = {pred['grilli_s0']:.3f}); the surf-similarity xi0 = "
+                f"{pred['iribarren_xi0']:.2f} predicts {pred['iribarren']}."
+            )
+    notes.append(
+        f"J is counted in columns of dp = {dp:g} m and B is sampled every T/30: a thin jet "
+        "that leaves a column empty, or an overturn between snapshots, shortens J by a "
+        "column or more; and breaking is chaotic, so reruns differ by a column or two."
+    )
+    return notes
+
+
+def _snapshot_figure(plt, out, result, measures, label, dp, height) -> str:
+    """Four snapshots around the moment of strongest breaking, zoomed on the breaker; the
+    dashed line marks where the still-water depth equals the wave height ``height`` [m]."""
     snaps = result.snapshots
+    overturn = np.array([m["overturn"] for m in measures])
+    ratio = np.array([m["crest_ratio"] for m in measures])
     key = int(np.argmax(overturn)) if overturn.max() > 0 else int(np.argmax(ratio))
     idx = sorted({max(0, key - 4), max(0, key - 2), key, min(len(snaps) - 1, key + 2)})
     slope = result.setup.case.tank.beach_slope
-    # Zoom on the crest: the highest particle seaward of the shoreline at the key snapshot.
-    s = snaps[key]
-    wet = s["active"].astype(bool) & (s["x"] < FLAT + DEPTH / slope)
-    x_crest = float(s["x"][wet][np.argmax(s["z"][wet])])
+    # Zoom on the breaker: the overhang (or the fastest crest) of the key snapshot.
+    m = measures[key]
+    x_crest = m["overturn_x"] if overturn[key] > 0 else m["crest_ratio_x"]
     x0, x1 = max(-0.2, x_crest - 1.2), min(FLAT + SLOPE_LENGTH, x_crest + 0.8)
     fig, axes = plt.subplots(len(idx), 1, figsize=(11, 2.0 * len(idx) + 0.8), sharex=True)
     axes = np.atleast_1d(axes)
@@ -264,6 +357,9 @@ def _snapshot_figure(plt, out, result, overturn, ratio, label, dp) -> str:
         art = snapshot_scatter(ax, shown, color_by="u", dp=4 * dp, vmax=1.5)
         ax.plot(xs, bed_z(xs, slope), "k-", lw=1.2, label="bed")
         ax.axhline(0.0, color="0.5", lw=0.8, ls=":", label="still-water level")
+        x_h = FLAT + (DEPTH - height) / slope  # still-water depth = H
+        if x0 < x_h < x1:
+            ax.axvline(x_h, color="k", lw=0.8, ls="--", label="still-water depth = H")
         ax.set_xlim(x0, x1)
         ax.set_ylim(-DEPTH - 0.02, 0.2)
         ax.set_ylabel("z [m]")

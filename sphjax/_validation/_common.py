@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import json
 import sys
 import time
@@ -41,7 +43,21 @@ def _same_configuration(stored: str | None, case) -> bool:
         return False
 
 
-LOADED_RUNS: list[str] = []  # records files loaded by run_case_cached (cleared per case)
+_LOADED_RUNS: contextvars.ContextVar[list[dict] | None] = contextvars.ContextVar(
+    "sphjax_loaded_runs", default=None
+)
+
+
+@contextlib.contextmanager
+def recording_loaded_runs():
+    """Within the block, collect the runs that :func:`run_case_cached` loads instead of
+    running: yields a list of ``{"path": records file, "stepping_time_s": stepping time of
+    the stored run [s]}`` (the validation driver opens one per case)."""
+    token = _LOADED_RUNS.set([])
+    try:
+        yield _LOADED_RUNS.get()
+    finally:
+        _LOADED_RUNS.reset(token)
 
 
 def run_case_cached(case, cache: Path, *, setup=None, progress: bool = False):
@@ -49,7 +65,7 @@ def run_case_cached(case, cache: Path, *, setup=None, progress: bool = False):
     resumed: the records go to ``<cache>.nc`` and the snapshots to
     ``<cache>_snapshots.nc``. A later call whose resolved configuration is identical loads them
     instead of running again (its facts then carry ``loaded_from``, and the path is added to
-    ``LOADED_RUNS``); any other stored run is
+    the list of an enclosing :func:`recording_loaded_runs`); any other stored run is
     replaced. Returns ``(RunResult, Dataset)``; a loaded ``RunResult`` has no final ``state``.
     """
     import xarray as xr
@@ -77,7 +93,11 @@ def run_case_cached(case, cache: Path, *, setup=None, progress: bool = False):
             facts = {**json.loads(ds.attrs["facts_json"]), "loaded_from": str(records_path)}
             records = {name: ds[name].values for name in ds.data_vars}
             result = RunResult(setup, ds.time.values, records, facts, snapshots)
-            LOADED_RUNS.append(str(records_path))
+            loaded = _LOADED_RUNS.get()
+            if loaded is not None:
+                loaded.append(
+                    {"path": str(records_path), "stepping_time_s": facts.get("stepping_time_s")}
+                )
             if progress:
                 print(f"[validate] {case.name}: loaded {records_path}", file=sys.stderr)
             return result, ds
