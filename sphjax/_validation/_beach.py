@@ -23,8 +23,9 @@ snapshots every T / 30 more than 0.5 m from the paddle and from the end wall:
 
 Observed type: **surging** if B_seaward < 1: the wave reaches water shallower than its own
 height before its crest outruns it, so it breaks, if at all, on the shoreline (a breaker
-index H / h_b above 1, beyond the 0.78 of McCowan for spilling and the 0.8-1.2 of plunging
-breakers on slopes up to 1:10, Weggel 1972; table 4.2's collapsing-surging class);
+index H / h_b above 1, beyond McCowan's 0.78; table 4.2's collapsing-surging class). A
+caveat: Weggel's (1972) breaker index of plunging waves reaches about 1.25 on a 1:10 slope,
+so on slopes that steep this rule can call a late plunger surging;
 otherwise **plunging** if J >= max(3 dp, 0.5 H) (a jet overturns ahead of the crest by at
 least half the wave height); otherwise **spilling** (the crest breaks without such a jet).
 
