@@ -112,7 +112,13 @@ def predicted_types(slope: float, amplitude: float) -> dict:
 
 
 def bed_z(x, slope):
+    """Bed elevation [m] at x [m]."""
     return -DEPTH + slope * np.maximum(np.asarray(x) - FLAT, 0.0)
+
+
+def x_at_depth(depth: float, slope: float) -> float:
+    """x [m] on the slope where the still-water depth is ``depth`` [m] (0: the shoreline)."""
+    return FLAT + (DEPTH - depth) / slope
 
 
 def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
@@ -124,11 +130,10 @@ def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
     height: the generated wave height H [m]."""
     active = snap["active"].astype(bool)
     x, z, u = snap["x"][active], snap["z"][active], snap["u"][active]
-    x_shore = FLAT + DEPTH / slope  # still-water shoreline
     # Between the paddle's zone and the shoreline (or the end wall, where waves run up the
     # wall rather than break: WALL_ZONE is left out).
     # Only where the still-water depth is at least H/2 (the swash zone left out).
-    x_deep = x_shore - 0.5 * height / slope
+    x_deep = x_at_depth(0.5 * height, slope)
     keep = (x > PADDLE_ZONE) & (x < min(x_deep, FLAT + SLOPE_LENGTH - WALL_ZONE))
     x, z, u = x[keep], z[keep], u[keep]
     col = np.floor(x / dp).astype(int)
@@ -155,7 +160,7 @@ def breaking_measures(snap, slope: float, dp: float, height: float) -> dict:
             best, best_x = run, xc
         prev = c
     ratios, col_x = np.asarray(ratios, float), np.asarray(col_x, float)
-    seaward = col_x < x_shore - height / slope  # still-water depth >= H
+    seaward = col_x < x_at_depth(height, slope)  # still-water depth >= H
 
     def largest(mask):
         return float(ratios[mask].max()) if mask.any() else 0.0
@@ -358,7 +363,7 @@ def _snapshot_figure(plt, out, result, measures, label, dp, height) -> str:
         art = snapshot_scatter(ax, shown, color_by="u", dp=4 * dp, vmax=1.5)
         ax.plot(xs, bed_z(xs, slope), "k-", lw=1.2, label="bed")
         ax.axhline(0.0, color="0.5", lw=0.8, ls=":", label="still-water level")
-        x_h = FLAT + (DEPTH - height) / slope  # still-water depth = H
+        x_h = x_at_depth(height, slope)
         if x0 < x_h < x1:
             ax.axvline(x_h, color="k", lw=0.8, ls="--", label="still-water depth = H")
         ax.set_xlim(x0, x1)
