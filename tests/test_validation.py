@@ -121,6 +121,22 @@ def test_beach_predictions_match_the_thesis_tables():
     assert _beach.predicted_types(1 / 15, 0.1)["relative_height"] == pytest.approx(0.64, abs=0.02)
 
 
+def test_full_regular_wave_cases_meet_the_issue_conditions():
+    """Three distinct non-breaking (T, H, d) with H/dp >= 8 and gauges over 1-3 L (issue 5)."""
+    from sphjax._theory import breaking_checks
+    from sphjax._validation._waves import REGULAR
+
+    specs = REGULAR["full"]
+    assert len({(s.period, s.height, s.depth) for s in specs}) == len(specs) >= 3
+    for s in specs:
+        assert s.height / s.dp >= 8.0 - 1e-9
+        assert s.depth / s.dp == pytest.approx(round(s.depth / s.dp), abs=1e-9)
+        assert min(s.gauges) <= 1.0 and max(s.gauges) - min(s.gauges) >= 3.0
+        checks = breaking_checks(s.height, s.period, s.depth)
+        assert not checks["breaks_steepness"] and not checks["breaks_depth"]
+        assert checks["steepness"] < 0.5 * checks["miche_limit"]  # well inside the limit
+
+
 # --------------------------------------------------------------------------- quick mode
 
 

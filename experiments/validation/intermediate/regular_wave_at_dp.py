@@ -1,15 +1,17 @@
 """A full-mode regular-wave case at another particle spacing.
 
     python experiments/validation/intermediate/regular_wave_at_dp.py DP OUT.json [CASE]
-        [--gauges X,X,...] [--set solver.KEY=VALUE ...]
+        [--gauges X,X,...] [--set solver.KEY=VALUE ...] [--runs DIR]
 
 The full mode of ``sphjax validate`` runs its three regular-wave cases (CASE = 1, 2, 3:
-T = 0.8, 1.0, 1.2 s; default 1) at dp = 0.005 m (H/dp = 8). This script runs the same tank,
-gauges and measurements (``sphjax._validation._waves.measure``) at DP [m], e.g. 0.01 m
-(H/dp = 4), prints the headline numbers and writes them to OUT.json. It is an intermediate
-point between the quick mode (H/dp = 2) and the full mode, not a check. ``--gauges`` replaces
-the gauge positions [wavelengths] (a shorter tank: the last gauge sets its length), ``--set``
-adds ``[solver]`` settings.
+T = 0.8, 1.0, 1.2 s; default 1) at H/dp = 8 (dp = 0.005, 0.0075, 0.0075 m). This script runs
+the same tank, gauges and measurements (``sphjax._validation._waves.measure``) at DP [m], e.g.
+0.01 m for case 1 (H/dp = 4), prints the headline numbers and writes them to OUT.json. At
+another DP it is an intermediate point between the quick mode (H/dp = 2) and the full mode,
+not a check. ``--gauges`` replaces the gauge positions [wavelengths] (a shorter tank: the last
+gauge sets its length), ``--set`` adds ``[solver]`` settings. ``--runs DIR`` keeps the run in
+DIR (``sphjax validate``'s ``OUT/runs``): at the case's own DP a later
+``sphjax validate --out OUT --case regular_waves`` loads it instead of running it again.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("case", type=int, nargs="?", default=1, choices=(1, 2, 3))
     parser.add_argument("--gauges", help="gauge positions [wavelengths], comma-separated")
     parser.add_argument("--set", action="append", default=[], metavar="solver.KEY=VALUE")
+    parser.add_argument("--runs", help="keep (and reuse) the run in this directory")
     args = parser.parse_args(argv)
     spec = dataclasses.replace(_waves.REGULAR["full"][args.case - 1], dp=args.dp)
     if args.gauges:
@@ -44,7 +47,7 @@ def main(argv: list[str]) -> int:
     out_path = args.out
     case = spec.case()
     print(f"{spec.name}: tank {case.tank.length:g} m, t_end {case.run.t_end:g} s", flush=True)
-    m = _waves.measure(spec, progress=True)
+    m = _waves.measure(spec, progress=True, runs_dir=args.runs)
     facts = m["result"].facts
     out = {
         "spec": dataclasses.asdict(spec),
