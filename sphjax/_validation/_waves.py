@@ -120,8 +120,8 @@ REGULAR = {
     "quick": (WaveSpec(0.8, 0.04, 0.2, 0.02, (0.5, 1.0, 1.5), 1.0, (0.5, 1.5), n_periods=3.0),),
     # Full: H/dp = 8, gauges from 0.5 to 3.5 L (decay over 3 L), three (T, H, d). The longer
     # waves of cases 2 and 3 need long tanks: at H = 0.04 m (dp = 0.005 m) they cost about 2.4
-    # and 5.5 hours on 2 CPU cores; at H = 0.06 m they reach H/dp = 8 with dp = 0.0075 m in
-    # about 45 and 90 minutes (dp^3), with a steepness H/L = 0.049 and 0.037 against case 1's
+    # and 5.4 hours on 2 CPU cores; at H = 0.06 m they reach H/dp = 8 with dp = 0.0075 m in
+    # about 45 and 85 minutes (dp^3), with a steepness H/L = 0.049 and 0.037 against case 1's
     # 0.045, well inside the breaking limits. Their depths, 0.21 and 0.24 m, are 28 and 32
     # spacings.
     "full": (
