@@ -206,7 +206,7 @@ class SphjaxTimer:
                     return s2, nb2, t
                 self.reallocations += 1  # bigger list, new shapes: recompile (untimed), redo
                 nb = setup.search.allocate(s.position, extra_capacity=capacity(nb) // 2)
-                s = jax.jit(setup.refresh_fn)(s, nb)
+                s = jax.jit(setup.refresh_fn)(s, nb, params)
                 length = steps if which == "main" else warmup_steps
                 self.compiled[which] = scan_of(length).lower(s, nb, params).compile()
             raise RuntimeError("sphjax neighbour list keeps overflowing")

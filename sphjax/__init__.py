@@ -35,7 +35,7 @@ from ._theory import (
     wavelength,
     wavenumber,
 )
-from ._wavemaker import WavemakerParams, paddle_motion
+from ._wavemaker import WavemakerParams, paddle_acceleration, paddle_motion
 
 __all__ = [
     "CUBIC",
@@ -67,6 +67,7 @@ __all__ = [
     "load_case",
     "make_rollout",
     "mean_wave_energy",
+    "paddle_acceleration",
     "paddle_motion",
     "parse_set_arguments",
     "phase_speed",

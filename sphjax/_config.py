@@ -441,6 +441,12 @@ class Solver(_Section):
         gravity: gravitational acceleration [m/s^2], > 0.
         gamma: exponent of the Tait equation of state [-], >= 1.
         max_density_deviation: blow-up threshold on |rho / rho0 - 1| [-], in (0, 1].
+        max_escaped_fraction: blow-up threshold on the fraction of fluid particles that
+            have left the domain (they are parked, out of the flow) [-], in [0, 1].
+        boundary: how wall and paddle particles get their density, "dynamic" (the dynamic
+            boundary particles of SPHysics/DualSPHysics, Crespo et al. 2007: continuity) or
+            "adami" (Adami, Hu & Adams 2012: the pressure of the fluid around them, with the
+            hydrostatic and paddle-acceleration correction); see ``sphjax._boundary``.
     """
 
     SECTION: ClassVar[str] = "solver"
@@ -463,6 +469,8 @@ class Solver(_Section):
     gravity: float = _field("float", GRAVITY, _POSITIVE, "m/s^2")
     gamma: float = _field("float", 7.0, _interval(1.0))
     max_density_deviation: float = _field("float", 0.3, _interval(0.0, 1.0, lo_open=True))
+    max_escaped_fraction: float = _field("float", 0.01, _FRACTION)
+    boundary: str = _field("str", "dynamic", _one_of("dynamic", "adami"))
 
 
 # --------------------------------------------------------------------------- case
@@ -523,6 +531,17 @@ class Case:
         if wavemaker.paddle_height is not None and wavemaker.paddle_height <= depth:
             rule = f"must be > tank.depth = {depth:g} [m] (the paddle must pierce the surface)"
             raise _fail("wavemaker.paddle_height", wavemaker.paddle_height, rule)
+        if self.solver.boundary == "adami":
+            # The first fluid particle sits dp/2 from a wall face; its kernel (support 2h)
+            # must find boundary particles all the way, or the fluid leaks through the wall.
+            need = math.ceil(2.0 * self.solver.h_factor - 0.5 - 1e-9)
+            if tank.boundary_layers < need:
+                rule = (
+                    f"solver.boundary = 'adami' needs >= {need} layers at solver.h_factor = "
+                    f"{self.solver.h_factor:g}, so that the walls fill the kernel support "
+                    f"(2 h = {2 * self.solver.h_factor:g} dp) of the fluid next to them"
+                )
+                raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
         stroke = wavemaker.resolved_stroke(depth, self.solver.gravity)
         if not math.isfinite(stroke) or stroke / 2 >= tank.length:
             key = "stroke" if wavemaker.stroke is not None else "height"

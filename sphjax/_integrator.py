@@ -14,6 +14,7 @@ from functools import partial
 import jax
 import jax.numpy as jnp
 
+from ._boundary import adami_wall_density
 from ._geometry import FLUID, PADDLE, Layout
 from ._physics import (
     SPHConstants,
@@ -21,13 +22,17 @@ from ._physics import (
     make_hydrostatic_density,
     shepard_filter,
 )
-from ._wavemaker import WavemakerParams, paddle_motion
+from ._wavemaker import WavemakerParams, paddle_acceleration, paddle_motion
 
-OK, NAN, DENSITY = 0, 1, 2
+OK, NAN, DENSITY, ESCAPED = 0, 1, 2, 3
 STATUS_MESSAGES = {
     OK: "ok",
     NAN: "non-finite position, velocity or density (NaN/Inf)",
     DENSITY: "runaway density: |rho/rho0 - 1| exceeded solver.max_density_deviation",
+    ESCAPED: (
+        "fluid particles escaping: the fraction that left the domain (through a wall, the bed "
+        "or over the top) exceeded solver.max_escaped_fraction"
+    ),
 }
 
 
@@ -88,13 +93,20 @@ class _Flume:
         search,
         max_dev: float,
         dtype,
+        dt,
         keep_previous=False,
+        max_escaped_fraction: float = 0.01,
     ):
         self.const, self.search, self.dtype, self.max_dev = const, search, dtype, max_dev
+        # Fluid particles allowed to leave the domain before the run counts as failed.
+        self.max_escaped = int(max_escaped_fraction * layout.n_fluid)
+        self.dt = jnp.asarray(dt, dtype)
         self.keep_previous = keep_previous
         self.is_fluid = layout.kind == FLUID
         self.is_fluid_j = jnp.asarray(self.is_fluid)
         self.is_paddle = jnp.asarray(layout.kind == PADDLE)
+        self.n_fluid = layout.n_fluid
+        self.is_paddle_wall = jnp.asarray(layout.kind[layout.n_fluid :] == PADDLE)
         self.mass = jnp.asarray(layout.mass, dtype)
         self.position0 = jnp.asarray(layout.position, dtype)
         n_fluid = layout.n_fluid
@@ -118,11 +130,24 @@ class _Flume:
         density = jnp.where(self.is_fluid_j, density, jnp.maximum(density, self.const.rho0))
         return position, velocity, density
 
-    def rates(self, position, velocity, density, nbrs, active):
-        return compute_rates(
+    def rates(self, position, velocity, density, nbrs, active, params, t):
+        """(acceleration, density_rate, drift, density) at time t [s]; the density returned
+        has the boundary particles' set by ``solver.boundary`` = "adami" (else unchanged)."""
+        if self.const.boundary == "adami":
+            a_p = paddle_acceleration(params, t)
+            zero = jnp.zeros_like(a_p)
+            wall_acc = jnp.where(self.is_paddle_wall[:, None], jnp.stack([a_p, zero]), 0.0)
+            density = adami_wall_density(
+                position, density, nbrs.idx, active, self.is_fluid, wall_acc.astype(self.dtype),
+                self.n_fluid, self.const,
+            )  # fmt: skip
+        acc, drho, drift = compute_rates(
             position, velocity, density, nbrs.idx, active, self.mass, self.is_fluid,
             self.const, self.rho_h,
         )  # fmt: skip
+        if self.const.boundary == "adami":  # set at each evaluation, not integrated
+            drho = jnp.where(self.is_fluid_j, drho, 0.0)
+        return acc, drho, drift, density
 
     def park_escaped(self, pos, vel, rho, active):
         """Fluid particles outside the domain go to the graveyard, inactive, at rest."""
@@ -153,7 +178,9 @@ class _Flume:
         )
         fluid = active & self.is_fluid_j
         dev = jnp.max(jnp.where(fluid, jnp.abs(rho / self.const.rho0 - 1.0), 0.0))
-        code = jnp.where(~finite, NAN, jnp.where(dev > self.max_dev, DENSITY, OK))
+        escaped = jnp.sum(self.is_fluid_j & ~active)
+        code = jnp.where(escaped > self.max_escaped, ESCAPED, OK)
+        code = jnp.where(~finite, NAN, jnp.where(dev > self.max_dev, DENSITY, code))
         first = (state.status == OK) & (code != OK)
         status = jnp.where(first, code, state.status).astype(jnp.int32)
         fail_step = jnp.where(first, step, state.fail_step).astype(jnp.int32)
@@ -167,7 +194,7 @@ class _Flume:
         nbrs = self.search.update(pos, nbrs)
         step = state.step + 1
         rho = self.filter_density(step, pos, rho, nbrs, active)
-        acc, drho, drift = self.rates(pos, vel, rho, nbrs, active)
+        acc, drho, drift, rho = self.rates(pos, vel, rho, nbrs, active, params, t_new)
         status, fail_step = self.health(state, step, pos, vel, rho, active)
         new = SPHState(pos, vel, rho, acc, drho, drift, active, step, status, fail_step, previous)
         return new, nbrs
@@ -178,7 +205,7 @@ class _Flume:
             self.position0, jnp.zeros_like(self.position0), self.density0, params, zero_t
         )
         active = jnp.ones(pos.shape[0], bool)
-        acc, drho, drift = self.rates(pos, vel, rho, nbrs, active)
+        acc, drho, drift, rho = self.rates(pos, vel, rho, nbrs, active, params, zero_t)
         return SPHState(
             position=pos,
             velocity=vel,
@@ -193,12 +220,13 @@ class _Flume:
             previous=(vel, rho) if self.keep_previous else None,
         )
 
-    def refresh_fn(self, state: SPHState, nbrs) -> SPHState:
+    def refresh_fn(self, state: SPHState, nbrs, params: WavemakerParams) -> SPHState:
         """Recompute the cached rates of ``state`` with the neighbour list ``nbrs``."""
-        acc, drho, drift = self.rates(
-            state.position, state.velocity, state.density, nbrs, state.active
+        t = state.step.astype(self.dtype) * self.dt
+        acc, drho, drift, rho = self.rates(
+            state.position, state.velocity, state.density, nbrs, state.active, params, t
         )
-        return state.replace(acceleration=acc, density_rate=drho, drift=drift)
+        return state.replace(acceleration=acc, density_rate=drho, drift=drift, density=rho)
 
 
 def symplectic(
@@ -208,16 +236,21 @@ def symplectic(
     search,
     max_density_deviation: float = 0.3,
     dtype=jnp.float32,
+    max_escaped_fraction: float = 0.01,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the symplectic step of SPHysics/DualSPHysics.
 
     init_fn(nbrs, params) -> SPHState at rest with hydrostatic density and cached rates.
     step_fn(state, nbrs, params) -> (state, nbrs): one step of ``dt`` [s]; two rate
     evaluations (at n + 1/2, and at n + 1 for the next predictor), second order.
-    refresh_fn(state, nbrs) -> state with its cached rates recomputed (after re-allocation).
+    refresh_fn(state, nbrs, params) -> state with its cached rates recomputed (after
+    re-allocation).
     """
-    f = _Flume(layout, const, search, max_density_deviation, dtype)
-    dt = jnp.asarray(dt, dtype)
+    f = _Flume(
+        layout, const, search, max_density_deviation, dtype, dt,
+        max_escaped_fraction=max_escaped_fraction,
+    )  # fmt: skip
+    dt = f.dt
 
     def step_fn(state: SPHState, nbrs, params: WavemakerParams):
         t = state.step.astype(dtype) * dt
@@ -228,7 +261,9 @@ def symplectic(
         rho_h = state.density + half * state.density_rate
         pos_h, vel_h, rho_h = f.impose(pos_h, vel_h, rho_h, params, t + half)
         nbrs = search.update(pos_h, nbrs)
-        acc_h, drho_h, drift_h = f.rates(pos_h, vel_h, rho_h, nbrs, state.active)
+        acc_h, drho_h, drift_h, _ = f.rates(
+            pos_h, vel_h, rho_h, nbrs, state.active, params, t + half
+        )
         # Corrector to n + 1.
         vel = state.velocity + dt * acc_h
         pos = state.position + dt * (0.5 * (vel + state.velocity) + drift_h)
@@ -246,6 +281,7 @@ def verlet(
     search,
     max_density_deviation: float = 0.3,
     dtype=jnp.float32,
+    max_escaped_fraction: float = 0.01,
     euler_every: int = 40,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the Verlet scheme of DualSPHysics.
@@ -259,8 +295,11 @@ def verlet(
     Euler step v(n+1) = v(n) + dt F(n), rho(n+1) = rho(n) + dt D(n) that keeps the even and
     odd steps from drifting apart (Monaghan 1994; DualSPHysics' ``VerletSteps`` = 40).
     """
-    f = _Flume(layout, const, search, max_density_deviation, dtype, keep_previous=True)
-    dt = jnp.asarray(dt, dtype)
+    f = _Flume(
+        layout, const, search, max_density_deviation, dtype, dt, keep_previous=True,
+        max_escaped_fraction=max_escaped_fraction,
+    )  # fmt: skip
+    dt = f.dt
 
     def step_fn(state: SPHState, nbrs, params: WavemakerParams):
         t = state.step.astype(dtype) * dt

@@ -23,7 +23,8 @@ class SPHConstants:
     b: Tait coefficient B = c0^2 rho0 / gamma [Pa]; gravity [m/s^2]; alpha: artificial
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
     epsilon [-]; shifting: particle-shifting coefficient A [-] (0 = off); shepard_every:
-    Shepard filter interval [steps] (0 = off); pair_block:
+    Shepard filter interval [steps] (0 = off); boundary: wall boundary condition,
+    "dynamic" or "adami" (``sphjax._boundary``); pair_block:
     particles per block of the pair sums (0 = all at once, ``AUTO_BLOCK`` = chosen from the
     neighbour-list capacity, see ``resolve_pair_block``).
     """
@@ -41,6 +42,7 @@ class SPHConstants:
     shepard_every: int
     pair_block: int = 0
     shifting: float = 0.0
+    boundary: str = "dynamic"
 
     @property
     def b(self) -> float:
@@ -296,6 +298,7 @@ def constants_from_case(case) -> SPHConstants:
         xsph=s.xsph,
         shepard_every=s.shepard_every,
         shifting=s.shifting,
+        boundary=s.boundary,
         pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
     )
 

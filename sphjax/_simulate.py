@@ -116,7 +116,13 @@ def prepare(
         batch_axis=batch_axis,
     )
     init_fn, step_fn, refresh_fn = INTEGRATORS[case.solver.integrator](
-        layout, const, dt, search, case.solver.max_density_deviation, dtype
+        layout,
+        const,
+        dt,
+        search,
+        case.solver.max_density_deviation,
+        dtype,
+        max_escaped_fraction=case.solver.max_escaped_fraction,
     )
     observe = make_observer(
         layout, const, case.gauges.x, case.probes.points or np.zeros((0, 2)), dtype
@@ -241,7 +247,7 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         base = capacity(setup.search.allocate(state.position))
         extra = max(0, math.ceil(1.5 * old) - base)
         nbrs = setup.search.allocate(state.position, extra_capacity=extra)
-        return jax.jit(setup.refresh_fn)(state, nbrs), nbrs
+        return jax.jit(setup.refresh_fn)(state, nbrs, params), nbrs
 
     def failure(carry):
         code = int(carry[0].status)

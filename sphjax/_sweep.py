@@ -256,7 +256,7 @@ def _run_batch(
         extra = max(0, math.ceil(1.5 * old) - bases[k])
         template = search.allocate(jnp.asarray(pos[k]), extra_capacity=extra)
         nbrs = place(rebuild(state.position, template))
-        return place(refresh(state, nbrs)), nbrs
+        return place(refresh(state, nbrs, params)), nbrs
 
     def failure(carry):
         nonlocal failed

@@ -184,3 +184,19 @@ def test_verlet_gradient_matches_finite_differences():
     fd = (float(f(STROKE + eps)) - float(f(STROKE - eps))) / (2 * eps)
     assert float(fwd) == pytest.approx(rev, rel=1e-6)
     assert rev == pytest.approx(fd, rel=0.05)
+
+
+@pytest.mark.slow
+def test_adami_boundary_gradient_matches_finite_differences():
+    """The stroke derivative with Adami wall pressure (``solver.boundary = "adami"``), whose
+    paddle pressure depends on the stroke through the paddle's acceleration as well: reverse
+    and forward mode agree to 1e-6, and central differences to 5 %."""
+    ro = make_rollout(small_case(boundary="adami"))
+    f = jax.jit(lambda s: _h_of(ro, s, PERIOD))
+    rev = float(jax.grad(f)(STROKE))
+    _, fwd = jax.jvp(f, (STROKE,), (1.0,))
+    eps = 3e-4
+    fd = (float(f(STROKE + eps)) - float(f(STROKE - eps))) / (2 * eps)
+    assert float(fwd) == pytest.approx(rev, rel=1e-6)
+    assert rev == pytest.approx(fd, rel=0.05)
+    assert rev > 0.3  # a real response: the gauge height grows with the stroke

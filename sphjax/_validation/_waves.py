@@ -54,7 +54,8 @@ class WaveSpec:
     wavelengths from the paddle; probe_at: x of the velocity probes [wavelengths]; probe_z:
     probe depths as fractions of d below still water; energy_region: (x0, x1) [wavelengths];
     n_periods: steady periods every gauge must see [-]; alpha: artificial viscosity [-];
-    solver: further ``[solver]`` settings as (key, value) pairs (none in the validation cases).
+    solver: further ``[solver]`` settings as (key, value) pairs; boundary_layers: layers of
+    boundary particles in the walls [-] (``tank.boundary_layers``).
     """
 
     period: float
@@ -68,6 +69,7 @@ class WaveSpec:
     n_periods: float = 4.0
     alpha: float = 0.003
     solver: tuple[tuple[str, object], ...] = ()
+    boundary_layers: int = 2
 
     @property
     def name(self) -> str:
@@ -96,7 +98,12 @@ class WaveSpec:
         return Case.from_dict(
             {
                 "name": f"regular_{self.name}",
-                "tank": {"length": length, "depth": self.depth, "dp": self.dp},
+                "tank": {
+                    "length": length,
+                    "depth": self.depth,
+                    "dp": self.dp,
+                    "boundary_layers": self.boundary_layers,
+                },
                 "wavemaker": {
                     "period": self.period,
                     "height": self.height,

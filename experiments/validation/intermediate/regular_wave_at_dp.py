@@ -1,7 +1,8 @@
 """A full-mode regular-wave case at another particle spacing.
 
     python experiments/validation/intermediate/regular_wave_at_dp.py DP OUT.json [CASE]
-        [--gauges X,X,...] [--set solver.KEY=VALUE ...] [--runs DIR]
+        [--gauges X,X,...] [--set solver.KEY=VALUE ...] [--set tank.boundary_layers=N]
+        [--runs DIR]
 
 The full mode of ``sphjax validate`` runs its three regular-wave cases (CASE = 1, 2, 3:
 T = 0.8, 1.0, 1.2 s; default 1) at H/dp = 8 (dp = 0.005, 0.0075, 0.0075 m). This script runs
@@ -9,8 +10,9 @@ the same tank, gauges and measurements (``sphjax._validation._waves.measure``) a
 0.01 m for case 1 (H/dp = 4), prints the headline numbers and writes them to OUT.json. At
 another DP it is an intermediate point between the quick mode (H/dp = 2) and the full mode,
 not a check. ``--gauges`` replaces the gauge positions [wavelengths] (a shorter tank: the last
-gauge sets its length), ``--set`` adds ``[solver]`` settings. ``--runs DIR`` keeps the run in
-DIR (``sphjax validate``'s ``OUT/runs``): at the case's own DP a later
+gauge sets its length), ``--set`` adds ``[solver]`` settings (and ``tank.boundary_layers``).
+``--runs DIR`` keeps the run in DIR (``sphjax validate``'s ``OUT/runs``): at the case's own
+DP a later
 ``sphjax validate --out OUT --case regular_waves`` loads it instead of running it again.
 """
 
@@ -38,11 +40,16 @@ def main(argv: list[str]) -> int:
     if args.gauges:
         spec = dataclasses.replace(spec, gauges=tuple(float(g) for g in args.gauges.split(",")))
     overrides = parse_set_arguments(args.set)
+    layers = overrides.pop("tank.boundary_layers", spec.boundary_layers)
     for key in overrides:
         if not key.startswith("solver."):
-            parser.error(f"--set {key}: only solver.KEY settings are allowed here")
+            parser.error(
+                f"--set {key}: only solver.KEY and tank.boundary_layers settings are allowed here"
+            )
     spec = dataclasses.replace(
-        spec, solver=tuple((k.split(".", 1)[1], v) for k, v in overrides.items())
+        spec,
+        solver=tuple((k.split(".", 1)[1], v) for k, v in overrides.items()),
+        boundary_layers=int(layers),
     )
     out_path = args.out
     case = spec.case()

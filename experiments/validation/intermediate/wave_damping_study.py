@@ -41,6 +41,18 @@ VARIANTS = {
     "shift2": {"solver.shifting": 2.0},
     "shift5": {"solver.shifting": 5.0},
     "shift2x": {"solver.shifting": 2.0, "solver.xsph": 0.5},
+    # Adami et al. (2012) walls need the kernel support filled: 3 layers at h = 1.6 dp (the
+    # measured lines with 2 layers predate that rule; at h = 2.0 dp two layers let the fluid
+    # leak through the bed).
+    "adami": {"solver.boundary": "adami", "tank.boundary_layers": 3},
+    "adami_xsph": {"solver.boundary": "adami", "solver.xsph": 0.5, "tank.boundary_layers": 3},
+    "xsph_layers3": {"solver.xsph": 0.5, "tank.boundary_layers": 3},
+    "adami_xsph_shift2": {
+        "solver.boundary": "adami",
+        "solver.xsph": 0.5,
+        "solver.shifting": 2.0,
+        "tank.boundary_layers": 3,
+    },
 }
 GAUGES = (0.25, 0.5, 1.0)  # [wavelengths]
 

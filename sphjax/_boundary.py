@@ -1,0 +1,69 @@
+"""Wall boundary conditions: how boundary particles get the density (hence pressure) they push with.
+
+Walls, bed, beach and paddle are layers of boundary particles whose positions and velocities
+are prescribed (``sphjax._integrator``); fluid particles see them as neighbours in the
+continuity and momentum sums. ``solver.boundary`` chooses their density:
+
+- ``"dynamic"``: the dynamic boundary particles of SPHysics and DualSPHysics (Crespo et al.
+  2007, thesis ch. 3): a boundary particle's density evolves by the continuity equation like a
+  fluid particle's, and is kept at or above rho0 so that a wall never pulls on the fluid.
+- ``"adami"``: the generalised wall boundary condition of Adami, Hu & Adams (2012, eq. 27),
+  as in JAX-SPH: at every rate evaluation a boundary particle w takes the pressure of the
+  fluid around it, with the hydrostatic and wall-acceleration correction,
+
+      p_w = sum_f [p_f + rho_f (g - a_w) . (r_w - r_f)] W_wf / sum_f W_wf,
+
+  clamped at p_w >= 0 (so a wall never pulls either), and the density that the Tait equation
+  gives for p_w; a boundary particle with no fluid neighbour gets rho0. The paddle's
+  acceleration a_w enters through the prescribed paddle motion.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+from ._physics import SPHConstants, pressure
+
+BOUNDARY_CONDITIONS = ("dynamic", "adami")
+
+
+def adami_wall_density(
+    position,
+    density,
+    idx,
+    active,
+    is_fluid,
+    wall_acceleration,
+    n_fluid: int,
+    const: SPHConstants,
+):
+    """Densities (N,) [kg/m^3] with every boundary particle's set by Adami et al. (2012).
+
+    position (N, 2) [m]; density (N,) [kg/m^3]; idx (N, K) neighbour indices (padding N);
+    active (N,) bool; is_fluid (N,) bool; wall_acceleration (N - n_fluid, 2) [m/s^2]: the
+    prescribed acceleration of each boundary particle; n_fluid: fluid particles come first in
+    every array (``sphjax._geometry.Layout``). Fluid densities are returned unchanged.
+    """
+    n = position.shape[0]
+    idx_w = idx[n_fluid:]  # (Nb, K)
+    valid = idx_w < n
+    j = jnp.where(valid, idx_w, 0)
+    from_fluid = valid & jnp.asarray(is_fluid)[j] & active[j]
+    r_wf = position[n_fluid:, None, :] - position[j]  # (Nb, K, 2)
+    r2 = jnp.sum(r_wf * r_wf, axis=-1)
+    from_fluid = from_fluid & (r2 < const.support**2)
+    r = jnp.sqrt(jnp.where(from_fluid, r2, const.support**2))
+    w = jnp.where(from_fluid, const.kernel.w(r, const.h), 0.0)
+    gravity = jnp.array([0.0, -const.gravity], position.dtype)
+    body = gravity[None, :] - wall_acceleration  # (Nb, 2)
+    rho_f = density[j]
+    head = jnp.sum(body[:, None, :] * r_wf, axis=-1) * rho_f  # rho_f (g - a_w) . r_wf [Pa]
+    weight = jnp.sum(w, axis=1)
+    wet = weight > 0.0
+    p_w = jnp.sum(w * (pressure(rho_f, const) + head), axis=1) / jnp.where(wet, weight, 1.0)
+    p_w = jnp.where(wet, jnp.maximum(p_w, 0.0), 0.0)
+    rho_w = const.rho0 * (1.0 + p_w / const.b) ** (1.0 / const.gamma)
+    return density.at[n_fluid:].set(rho_w.astype(density.dtype))
+
+
+__all__ = ["BOUNDARY_CONDITIONS", "adami_wall_density"]
