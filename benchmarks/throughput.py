@@ -3,6 +3,7 @@
     python benchmarks/throughput.py [--json OUT.json] [--sizes 5000,20000,80000]
                                     [--dtypes float32,float64] [--seconds 5]
                                     [--integrators symplectic,verlet]
+                                    [--boundaries dynamic[,adami]]
 
 The case is a piston wave flume 10 m long and 0.4 m deep (regular waves, T = 1.2 s, H = 0.05 m)
 with the default solver (Wendland, h = 1.6 dp, delta-SPH, dynamic boundaries): dp is chosen so
@@ -11,6 +12,8 @@ step: for the default symplectic integrator two rate evaluations and two neighbo
 updates (rebuilt when a particle has moved half the skin), for ``verlet`` one of each; plus
 boundary kinematics and health checks, in a jitted ``lax.scan``. Compile
 time is reported separately; the rate is the best of three timed scans after a warm-up.
+``--boundaries dynamic,adami`` adds the Adami wall pressure (``solver.boundary = "adami"``, with
+the 3 wall layers it needs), measured beside the default in the same invocation.
 Device, versions and the machine load are recorded with the results.
 """
 
@@ -25,7 +28,7 @@ import jax.numpy as jnp
 from _common import environment, write_json
 
 
-def flume_case(n_target: int, dtype: str, integrator: str = "symplectic"):
+def flume_case(n_target: int, dtype: str, integrator: str = "symplectic", boundary="dynamic"):
     import sphjax
 
     length, depth = 10.0, 0.4
@@ -34,11 +37,16 @@ def flume_case(n_target: int, dtype: str, integrator: str = "symplectic"):
     return sphjax.Case.from_dict(
         {
             "name": f"throughput_{n_target}",
-            "tank": {"length": length, "depth": depth, "dp": dp},
+            "tank": {
+                "length": length,
+                "depth": depth,
+                "dp": dp,
+                "boundary_layers": 3 if boundary == "adami" else 2,
+            },
             "wavemaker": {"period": 1.2, "height": 0.05},
             "gauges": {"x": [2.0]},
             "run": {"t_end": 1.0, "output_dt": 0.1, "progress": False},
-            "solver": {"dtype": dtype, "integrator": integrator},
+            "solver": {"dtype": dtype, "integrator": integrator, "boundary": boundary},
         }
     )
 
@@ -77,6 +85,7 @@ def measure(case, seconds: float) -> dict:
         "dp_m": case.tank.dp,
         "dtype": case.solver.dtype,
         "integrator": case.solver.integrator,
+        "boundary": case.solver.boundary,
         "steps": steps,
         "neighbor_capacity": int(nbrs.idx.shape[1]),
         "compile_time_s": compile_s,
@@ -95,20 +104,22 @@ def main(argv=None) -> int:
     ap.add_argument("--dtypes", default="float32,float64")
     ap.add_argument("--seconds", type=float, default=5.0, help="target length of a timed scan")
     ap.add_argument("--integrators", default="symplectic,verlet")
+    ap.add_argument("--boundaries", default="dynamic", help="dynamic and/or adami")
     args = ap.parse_args(argv)
 
     results = []
     cases = [
-        (dtype, n, integ)
+        (dtype, n, integ, bc)
         for dtype in args.dtypes.split(",")
         for n in (int(s) for s in args.sizes.split(","))
         for integ in args.integrators.split(",")
+        for bc in args.boundaries.split(",")
     ]
-    for dtype, n, integ in cases:  # integrators side by side: same load for the comparison
-        r = measure(flume_case(n, dtype, integ), args.seconds)
+    for dtype, n, integ, bc in cases:  # side by side: same load for the comparison
+        r = measure(flume_case(n, dtype, integ, bc), args.seconds)
         results.append(r)
         print(
-            f"{r['dtype']:8s} {r['integrator']:10s} N = {r['n_particles']:6d}  "
+            f"{r['dtype']:8s} {r['integrator']:10s} {r['boundary']:7s} N = {r['n_particles']:6d}  "
             f"{r['particle_steps_per_s']:.3e} particle-steps/s  "
             f"({1e3 * r['seconds_per_step']:.2f} ms/step, compile {r['compile_time_s']:.1f} s)",
             flush=True,

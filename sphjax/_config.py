@@ -257,7 +257,8 @@ class Tank(_Section):
     Attributes:
         length: paddle rest position (x = 0) to the end wall [m], > 0.
         depth: still-water depth [m], > 0.
-        dp: initial particle spacing [m], > 0 and <= depth / 4.
+        dp: initial particle spacing [m], > 0 and <= depth / 4; depth (and fluid_length, if
+            given) must be whole numbers of dp.
         beach_start: x where a sloping beach starts [m], 0 < beach_start < length; None = no beach.
         beach_slope: beach slope, rise over run [-], in (0, 1]; given together with beach_start.
         boundary_layers: layers of boundary particles in walls and bed [-], 2..4.
@@ -285,6 +286,15 @@ class Tank(_Section):
     def _validate(self) -> None:
         if self.dp > self.depth / 4:
             raise _fail("tank.dp", self.dp, f"must be <= tank.depth / 4 = {self.depth / 4:g} [m]")
+        # The fluid lattice (spacing dp) must fill the depth, and a water column its width.
+        for key, extent in (("depth", self.depth), ("fluid_length", self.fluid_length)):
+            if extent is not None and not _whole_spacings(extent, self.dp):
+                rule = (
+                    f"tank.{key} / tank.dp = {extent:g} / {self.dp:g} = {extent / self.dp:.6g} "
+                    f"must be a whole number of particle spacings (the fluid lattice fills "
+                    f"tank.{key} exactly)"
+                )
+                raise _fail("tank.dp", self.dp, rule)
         if (self.beach_start is None) != (self.beach_slope is None):
             given, other = ("start", "slope") if self.beach_slope is None else ("slope", "start")
             raise _fail(
@@ -299,6 +309,12 @@ class Tank(_Section):
         if self.beach_start is not None and self.beach_start >= self.length:
             rule = f"must be in (0, tank.length = {self.length:g}) [m]"
             raise _fail("tank.beach_start", self.beach_start, rule)
+
+
+def _whole_spacings(extent: float, dp: float) -> bool:
+    """Whether ``extent`` [m] is a whole number (>= 1) of spacings ``dp`` [m] (1e-6 relative)."""
+    n = round(extent / dp)
+    return n >= 1 and abs(n * dp - extent) <= 1e-6 * extent
 
 
 @dataclasses.dataclass(frozen=True)

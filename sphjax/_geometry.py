@@ -100,12 +100,7 @@ def build_layout(
     """
     tank = case.tank
     length, depth, dp, layers = tank.length, tank.depth, tank.dp, tank.boundary_layers
-    nz = round(depth / dp)
-    if abs(nz * dp - depth) > 1e-6 * depth:
-        raise ValueError(
-            f"tank.depth / tank.dp = {depth} / {dp} = {depth / dp:.6g}: must be a whole number "
-            "of particle spacings so that the fluid lattice fills the depth exactly"
-        )
+    nz = round(depth / dp)  # a whole number: checked when the case was built (Tank)
     wall_top = tank.wall_top
     paddle_height = case.wavemaker.paddle_height or depth + wall_top
     slope, x_beach = tank.beach_slope, tank.beach_start
@@ -114,12 +109,7 @@ def build_layout(
     if tank.fluid_length is None:
         xs = np.arange(0.5 * dp, length - 0.5 * dp + 1e-9, dp)
     else:  # a column of water (dam break): exactly fluid_length wide
-        nx = round(tank.fluid_length / dp)
-        if nx < 1 or abs(nx * dp - tank.fluid_length) > 1e-6 * tank.fluid_length:
-            raise ValueError(
-                f"tank.fluid_length / tank.dp = {tank.fluid_length} / {dp} = "
-                f"{tank.fluid_length / dp:.6g}: must be a whole number of particle spacings"
-            )
+        nx = round(tank.fluid_length / dp)  # a whole number (Tank)
         xs = (np.arange(nx) + 0.5) * dp
     zs = -depth + (np.arange(nz) + 0.5) * dp
     gx, gz = np.meshgrid(xs, zs, indexing="ij")

@@ -274,6 +274,18 @@ def test_fluid_length_beyond_tank():
     )
 
 
+@pytest.mark.parametrize(
+    "tank, expected",
+    [
+        ({"depth": 0.2, "dp": 0.0075}, "tank.depth / tank.dp = 0.2 / 0.0075 = 26.6667"),
+        ({"fluid_length": 0.25, "dp": 0.02}, "tank.fluid_length / tank.dp = 0.25 / 0.02 = 12.5"),
+    ],
+    ids=["depth", "fluid_length"],
+)
+def test_lattice_must_fill_depth_and_column(tank, expected):
+    raises(with_section(MINIMAL, "tank", **tank), expected, "whole number of particle spacings")
+
+
 def test_both_height_and_stroke():
     raises(
         with_section(PISTON, "wavemaker", height=0.05),

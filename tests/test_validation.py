@@ -130,7 +130,7 @@ def test_full_regular_wave_cases_meet_the_issue_conditions():
     assert len({(s.period, s.height, s.depth) for s in specs}) == len(specs) >= 3
     for s in specs:
         assert s.height / s.dp >= 8.0 - 1e-9
-        assert s.depth / s.dp == pytest.approx(round(s.depth / s.dp), abs=1e-9)
+        s.case()  # validates: the depth is a whole number of spacings, the tank holds it all
         assert min(s.gauges) <= 1.0 and max(s.gauges) - min(s.gauges) >= 3.0
         checks = breaking_checks(s.height, s.period, s.depth)
         assert not checks["breaks_steepness"] and not checks["breaks_depth"]
