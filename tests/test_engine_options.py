@@ -57,11 +57,8 @@ def test_dam_break_column_geometry():
     fluid = layout.position[layout.kind == FLUID]
     assert len(fluid) == 10 * 20  # a / dp columns, 2 a / dp rows
     assert fluid[:, 0].min() == pytest.approx(0.005) and fluid[:, 0].max() == pytest.approx(0.095)
-    bad = _case(tank={"length": 0.5, "depth": 0.2, "dp": 0.01, "fluid_length": 0.105})
-    with pytest.raises(ValueError, match="tank.fluid_length / tank.dp"):
-        build_layout(
-            bad, max_excursion=0.0, rho0=1000.0, gravity=9.81, b=1e5, gamma=7.0, cutoff=0.04
-        )
+    with pytest.raises(ValueError, match="tank.fluid_length / tank.dp"):  # refused when built
+        _case(tank={"length": 0.5, "depth": 0.2, "dp": 0.01, "fluid_length": 0.105})
 
 
 def test_runs_sharing_a_setup_compile_once():
