@@ -39,7 +39,9 @@ def test_particles_leaving_the_domain_are_parked_and_counted():
     # graveyard and counted, the rest must carry on, and the neighbour list must stay valid.
     import jax.numpy as jnp
 
-    setup = prepare(_case(1.5))
+    # Half the fluid escaping is a blow-up by default (solver.max_escaped_fraction = 0.01,
+    # tests/test_boundary.py): allow it here, to test the parking alone.
+    setup = prepare(_case(1.5).with_overrides({"solver.max_escaped_fraction": 1.0}))
     nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
     state = setup.init_fn(nbrs, setup.params)
     n = setup.layout.n_fluid
