@@ -56,11 +56,11 @@ def adami_wall_density(
     w = jnp.where(from_fluid, const.kernel.w(r, const.h), 0.0)
     gravity = jnp.array([0.0, -const.gravity], position.dtype)
     body = gravity[None, :] - wall_acceleration  # (Nb, 2)
-    rho_f = density[j]
+    rho_f, p_f = density[j], pressure(density, const)[j]  # the EOS once per particle
     head = jnp.sum(body[:, None, :] * r_wf, axis=-1) * rho_f  # rho_f (g - a_w) . r_wf [Pa]
     weight = jnp.sum(w, axis=1)
     wet = weight > 0.0
-    p_w = jnp.sum(w * (pressure(rho_f, const) + head), axis=1) / jnp.where(wet, weight, 1.0)
+    p_w = jnp.sum(w * (p_f + head), axis=1) / jnp.where(wet, weight, 1.0)
     p_w = jnp.where(wet, jnp.maximum(p_w, 0.0), 0.0)
     rho_w = const.rho0 * (1.0 + p_w / const.b) ** (1.0 / const.gamma)
     return density.at[n_fluid:].set(rho_w.astype(density.dtype))

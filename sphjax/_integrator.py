@@ -106,7 +106,6 @@ class _Flume:
         self.is_fluid_j = jnp.asarray(self.is_fluid)
         self.is_paddle = jnp.asarray(layout.kind == PADDLE)
         self.n_fluid = layout.n_fluid
-        self.is_paddle_wall = jnp.asarray(layout.kind[layout.n_fluid :] == PADDLE)
         self.mass = jnp.asarray(layout.mass, dtype)
         self.position0 = jnp.asarray(layout.position, dtype)
         n_fluid = layout.n_fluid
@@ -136,7 +135,8 @@ class _Flume:
         if self.const.boundary == "adami":
             a_p = paddle_acceleration(params, t)
             zero = jnp.zeros_like(a_p)
-            wall_acc = jnp.where(self.is_paddle_wall[:, None], jnp.stack([a_p, zero]), 0.0)
+            on_paddle = self.is_paddle[self.n_fluid :, None]  # boundary rows follow the fluid
+            wall_acc = jnp.where(on_paddle, jnp.stack([a_p, zero]), 0.0)
             density = adami_wall_density(
                 position, density, nbrs.idx, active, self.is_fluid, wall_acc.astype(self.dtype),
                 self.n_fluid, self.const,

@@ -19,10 +19,10 @@ from sphjax._rollout import check_health, make_rollout
 STROKE, PERIOD, GAUGE, WINDOW = 0.03, 0.8, 0.6, (1.2, 2.0)
 
 
-def small_case(**solver):
+def small_case(boundary_layers=2, **solver):
     return sphjax.Case.from_dict(
         {
-            "tank": {"length": 1.5, "depth": 0.2, "dp": 0.025},
+            "tank": {"length": 1.5, "depth": 0.2, "dp": 0.025, "boundary_layers": boundary_layers},
             "wavemaker": {"period": PERIOD, "stroke": STROKE, "ramp_periods": 1.0},
             "gauges": {"x": [0.3, GAUGE]},
             "run": {"t_end": 2.0, "output_dt": 0.02, "progress": False},
@@ -172,17 +172,22 @@ def test_calibration_on_a_tiny_flume_recovers_a_planted_stroke():
     assert both.history.sizes["member"] == 2
 
 
-@pytest.mark.slow
-def test_verlet_gradient_matches_finite_differences():
-    """The same derivative through DualSPHysics' Verlet scheme (measured: reverse 0.7187,
-    forward 0.7187, central differences 0.7159)."""
-    ro = make_rollout(small_case(integrator="verlet"))
+def _stroke_derivatives(ro):
+    """d(height)/d(stroke) of ``ro`` at (STROKE, PERIOD): reverse, forward, central differences."""
     f = jax.jit(lambda s: _h_of(ro, s, PERIOD))
     rev = float(jax.grad(f)(STROKE))
     _, fwd = jax.jvp(f, (STROKE,), (1.0,))
     eps = 3e-4
     fd = (float(f(STROKE + eps)) - float(f(STROKE - eps))) / (2 * eps)
-    assert float(fwd) == pytest.approx(rev, rel=1e-6)
+    return rev, float(fwd), fd
+
+
+@pytest.mark.slow
+def test_verlet_gradient_matches_finite_differences():
+    """The same derivative through DualSPHysics' Verlet scheme (measured: reverse 0.7187,
+    forward 0.7187, central differences 0.7159)."""
+    rev, fwd, fd = _stroke_derivatives(make_rollout(small_case(integrator="verlet")))
+    assert fwd == pytest.approx(rev, rel=1e-6)
     assert rev == pytest.approx(fd, rel=0.05)
 
 
@@ -191,12 +196,9 @@ def test_adami_boundary_gradient_matches_finite_differences():
     """The stroke derivative with Adami wall pressure (``solver.boundary = "adami"``), whose
     paddle pressure depends on the stroke through the paddle's acceleration as well: reverse
     and forward mode agree to 1e-6, and central differences to 5 %."""
-    ro = make_rollout(small_case(boundary="adami"))
-    f = jax.jit(lambda s: _h_of(ro, s, PERIOD))
-    rev = float(jax.grad(f)(STROKE))
-    _, fwd = jax.jvp(f, (STROKE,), (1.0,))
-    eps = 3e-4
-    fd = (float(f(STROKE + eps)) - float(f(STROKE - eps))) / (2 * eps)
-    assert float(fwd) == pytest.approx(rev, rel=1e-6)
+    rev, fwd, fd = _stroke_derivatives(
+        make_rollout(small_case(boundary_layers=3, boundary="adami"))
+    )
+    assert fwd == pytest.approx(rev, rel=1e-6)
     assert rev == pytest.approx(fd, rel=0.05)
     assert rev > 0.3  # a real response: the gauge height grows with the stroke
