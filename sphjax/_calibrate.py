@@ -21,6 +21,7 @@ import optax
 import xarray as xr
 
 from ._analysis import first_harmonic, steady_window
+from ._neighbors import MEMBER_AXIS
 from ._rollout import Rollout, check_health, make_rollout
 from ._theory import piston_stroke
 
@@ -141,7 +142,13 @@ def calibrate(
     )
     if max_stroke <= float(start.max()):
         raise ValueError(f"max_stroke = {max_stroke}: must exceed the starting stroke {start}")
-    rollout = make_rollout(case, max_stroke=max_stroke, min_period=float(periods.min()))
+    # Several members run as one vmapped program whose members share each neighbour-rebuild
+    # decision (``batch_axis``): a per-member conditional rebuild would, under vmap, rebuild
+    # every member's list at every step (3.7x slower for two members on 2 CPU cores).
+    batch_axis = None if targets.size == 1 else MEMBER_AXIS
+    rollout = make_rollout(
+        case, max_stroke=max_stroke, min_period=float(periods.min()), batch_axis=batch_axis
+    )
     windows = [window or measurement_window(case, gauge_x, t) for t in periods]
     weights = jnp.asarray(np.stack([window_weights(rollout.times, w) for w in windows]))
     height_fn = make_height_fn(rollout, gauge_x)
@@ -160,15 +167,14 @@ def calibrate(
         return h, 0.5 * resid**2, resid * dh / h, health  # dh is dH/dlogS
 
     if targets.size == 1:
-        # One member: no vmap. Under vmap jax-md's conditional neighbour rebuild becomes
-        # "compute both branches" every step, several times slower on CPU.
+        # One member: no vmap.
         def step(*args):
             out = member(*(a[0] for a in args))
             return jax.tree.map(lambda v: jnp.asarray(v)[None], out)
 
         step = jax.jit(step)
     else:
-        step = jax.jit(jax.vmap(member))
+        step = jax.jit(jax.vmap(member, axis_name=MEMBER_AXIS))
     opt = optimizer or optax.sgd(1.0)
     log_s = jnp.log(jnp.asarray(start, rollout.setup.dtype))
     opt_state = opt.init(log_s)

@@ -10,6 +10,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+# The vmapped axis of sweeps and multi-member calibrations, over which neighbour rebuilds are
+# decided jointly (``make_neighbor_search(..., batch_axis=MEMBER_AXIS)``).
+MEMBER_AXIS = "member"
+
 
 class NeighborSearch(NamedTuple):
     """Neighbour search over a fixed box.

@@ -84,6 +84,7 @@ def make_rollout(
     min_period: float | None = None,
     segment_outputs: int | None = None,
     checkpoint: bool = True,
+    batch_axis: str | None = None,
 ) -> Rollout:
     """Build the differentiable rollout of ``case``.
 
@@ -92,10 +93,14 @@ def make_rollout(
     and its period). segment_outputs: records per checkpointed segment (default: the divisor of
     the record count nearest sqrt(records / steps_per_output), which minimises stored carries).
     checkpoint: rematerialise segments and steps in reverse mode.
+    batch_axis: for a rollout called under ``jax.vmap(..., axis_name=batch_axis)`` (several
+    parameter sets at once): the members then share each neighbour-rebuild decision, instead of
+    every member rebuilding its list at every step (what a per-member conditional becomes under
+    ``vmap``). Such a rollout can only be called inside a ``vmap`` with that axis name.
     """
     stroke0 = case.wavemaker.resolved_stroke(case.tank.depth)
     max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
-    setup = prepare(case, max_stroke=max_stroke, min_period=min_period)
+    setup = prepare(case, max_stroke=max_stroke, min_period=min_period, batch_axis=batch_axis)
     n_out = setup.n_outputs
     # Reverse mode keeps ~ n_out / seg + seg * steps_per_output carries: balance the two.
     seg = segment_outputs or _divisor_near(n_out, math.sqrt(n_out / setup.steps_per_output))

@@ -36,7 +36,7 @@ from ._analysis import steady_height
 from ._config import Case, load_case
 from ._driver import ChunkLoop, run_chunks
 from ._integrator import OK, STATUS_MESSAGES
-from ._neighbors import capacity, did_overflow
+from ._neighbors import MEMBER_AXIS, capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
 from ._physics import resolve_pair_block
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
@@ -120,9 +120,6 @@ def _members(case: Case, period, stroke, height):
 
 
 # --------------------------------------------------------------------------- the vmapped run
-
-
-MEMBER_AXIS = "member"  # the vmapped axis of a sweep (neighbour rebuilds decided over it)
 
 
 def _batch_params(case: Case, periods, strokes, dtype) -> WavemakerParams:

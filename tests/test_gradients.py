@@ -9,11 +9,13 @@ the README's section on gradients.
 """
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
 import sphjax
 from sphjax._calibrate import make_height_fn, window_weights
+from sphjax._neighbors import MEMBER_AXIS
 from sphjax._rollout import check_health, make_rollout
 
 STROKE, PERIOD, GAUGE, WINDOW = 0.03, 0.8, 0.6, (1.2, 2.0)
@@ -170,6 +172,31 @@ def test_calibration_on_a_tiny_flume_recovers_a_planted_stroke():
     )
     np.testing.assert_allclose(both.stroke, planted, rtol=0.02)
     assert both.history.sizes["member"] == 2
+
+
+def test_vmapped_rollout_members_share_the_rebuild_decision():
+    """Several parameter sets through one vmapped rollout (what multi-target calibration runs):
+    built with ``batch_axis``, the neighbour rebuild stays one conditional per step for the
+    batch (without it, vmap turns jax-md's conditional into "rebuild every member at every
+    step", which made a two-member reverse-mode calibration 2x slower); the heights equal
+    separate runs'."""
+    case, strokes = tiny_case(), (0.03, 0.05)
+    batched = make_rollout(case, max_stroke=0.08, batch_axis=MEMBER_AXIS)
+    single = make_rollout(case, max_stroke=0.08)
+    params = jax.tree.map(
+        lambda *v: jnp.stack(v), *(batched.with_params(stroke=s) for s in strokes)
+    )
+    vmapped = jax.vmap(batched, axis_name=MEMBER_AXIS)
+
+    def n_conds(fn, p):
+        return str(jax.make_jaxpr(fn)(p)).count("cond[")
+
+    assert n_conds(vmapped, params) > n_conds(jax.vmap(single), params)
+    obs, health = vmapped(params)
+    assert not np.any(health["overflow"]) and np.all(health["status"] == 0)
+    for b, s in enumerate(strokes):
+        alone, _ = single(single.with_params(stroke=s))
+        np.testing.assert_allclose(obs["eta"][b], alone["eta"], atol=1e-5)
 
 
 def _stroke_derivatives(ro):
