@@ -1,0 +1,191 @@
+"""Cost of calibration: one iteration's value-and-derivative for B members, and whole runs.
+
+    python benchmarks/calibrate_cost.py [--json OUT.json] [--members 2] [--modes forward,reverse]
+                                        [--dp 0.04] [--length 1.0] [--t-end 1.6] [--repeats 2]
+
+The flume is the test suite's tiny calibration flume (``--length`` x 0.2 m, ``--dp``, T = 0.8 s,
+artificial viscosity 0.1, gauge at half the length, window from 0.8 s to ``--t-end``).
+
+(a) The kernel of one calibration iteration, per mode: the first-harmonic height and its
+derivative in log-stroke (``jax.jvp`` for forward, ``jax.vjp`` for reverse) for ``--members``
+strokes, jitted and ``jax.vmap``-ed, best of ``--repeats`` after a warm-up, in three forms:
+``single`` (one member, no vmap, times B), ``shared`` (the rollout built with
+``batch_axis=MEMBER_AXIS`` and vmapped with that axis name: the members share each
+neighbour-rebuild decision, what ``sphjax.calibrate`` runs) and ``per_member`` (the rollout
+built without it: under vmap jax-md's conditional rebuild becomes "rebuild every member at
+every step", what ``calibrate`` ran before the shared decision). All three are measured in the
+same run.
+
+(b) ``sphjax.calibrate`` itself from 0.036 m towards the height of a planted 0.03 m stroke, for
+one target and for ``--members`` targets at once, per mode: wall time (compile included) and
+iterations.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from _common import environment, write_json  # noqa: E402
+
+PERIOD, PLANTED, START = 0.8, 0.03, 0.036  # [s], [m], [m]
+
+
+def tiny_case(length: float, dp: float, t_end: float):
+    import sphjax
+
+    return sphjax.Case.from_dict(
+        {
+            "tank": {"length": length, "depth": 0.2, "dp": dp},
+            "wavemaker": {"period": PERIOD, "stroke": 0.04, "ramp_periods": 1.0},
+            "gauges": {"x": [0.5 * length]},
+            "run": {"t_end": t_end, "output_dt": 0.02, "progress": False},
+            "solver": {"artificial_viscosity": 0.1},
+        }
+    )
+
+
+def _best(fn, repeats: int) -> float:
+    import jax
+
+    jax.block_until_ready(fn())  # compile and warm up
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        jax.block_until_ready(fn())
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def kernel_times(case, members: int, mode: str, repeats: int, window) -> dict:
+    import jax
+    import jax.numpy as jnp
+
+    from sphjax._calibrate import make_height_fn, window_weights
+    from sphjax._neighbors import MEMBER_AXIS
+    from sphjax._rollout import make_rollout
+
+    gauge = case.gauges.x[0]
+
+    def member_fn(rollout):
+        height = make_height_fn(rollout, gauge)
+        weights = jnp.asarray(window_weights(rollout.times, window))
+
+        def member(log_s):
+            def h(x):
+                return height(rollout.params._replace(stroke=jnp.exp(x)), weights)
+
+            if mode == "forward":
+                (value, _), (dh, _) = jax.jvp(h, (log_s,), (jnp.ones_like(log_s),))
+            else:
+                value, vjp, _ = jax.vjp(h, log_s, has_aux=True)
+                (dh,) = vjp(jnp.ones_like(value))
+            return value, dh
+
+        return member
+
+    log_s = jnp.log(jnp.linspace(0.6 * START, START, members, dtype=jnp.float32))
+    single = make_rollout(case, max_stroke=0.08)
+    shared = make_rollout(case, max_stroke=0.08, batch_axis=MEMBER_AXIS)
+    one = jax.jit(member_fn(single))
+    forms = {
+        "single": lambda: [one(x) for x in log_s],
+        "shared": (lambda f: lambda: f(log_s))(
+            jax.jit(jax.vmap(member_fn(shared), axis_name=MEMBER_AXIS))
+        ),
+        "per_member": (lambda f: lambda: f(log_s))(jax.jit(jax.vmap(member_fn(single)))),
+    }
+    out = {f"{name}_time_s": _best(fn, repeats) for name, fn in forms.items()}
+    n_steps = single.setup.n_outputs * single.setup.steps_per_output
+    out["n_particles"] = int(single.setup.layout.position.shape[0])
+    out["n_steps"] = int(n_steps)
+    out["shared_speedup_vs_per_member"] = out["per_member_time_s"] / out["shared_time_s"]
+    out["shared_over_single"] = out["shared_time_s"] / out["single_time_s"]
+    return out
+
+
+def calibrate_times(case, members: int, mode: str, window) -> dict:
+    import numpy as np
+
+    import sphjax
+    from sphjax._calibrate import make_height_fn, window_weights
+    from sphjax._rollout import make_rollout
+
+    gauge = case.gauges.x[0]
+    ro = make_rollout(case, max_stroke=0.08)
+    target, _ = make_height_fn(ro, gauge)(
+        ro.with_params(stroke=PLANTED), window_weights(ro.times, window)
+    )
+    out = {}
+    for b in (1, members):
+        t0 = time.perf_counter()
+        result = sphjax.calibrate(
+            case,
+            target_height=float(target) if b == 1 else [float(target)] * b,
+            period=None if b == 1 else [PERIOD] * b,
+            gauge_x=gauge,
+            window=window,
+            stroke0=START,
+            rtol=0.002,
+            max_stroke=0.08,
+            mode=mode,
+        )
+        out[f"members_{b}"] = {
+            "wall_time_s": time.perf_counter() - t0,
+            "iterations": result.iterations,
+            "stroke_m": [float(s) for s in np.atleast_1d(result.stroke)],
+        }
+    return out
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--members", type=int, default=2)
+    ap.add_argument("--modes", default="forward,reverse")
+    ap.add_argument("--dp", type=float, default=0.04, help="particle spacing [m]")
+    ap.add_argument("--length", type=float, default=1.0, help="tank length [m]")
+    ap.add_argument("--t-end", type=float, default=1.6, help="run length [s]")
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--skip", choices=["kernel", "calibrate"], action="append", default=[])
+    args = ap.parse_args(argv)
+    modes = args.modes.split(",")
+    for m in modes:
+        if m not in ("forward", "reverse"):
+            ap.error(f"--modes: {m!r} is not one of forward, reverse")
+    if args.members < 2:
+        ap.error(f"--members = {args.members}: must be at least 2")
+    case = tiny_case(args.length, args.dp, args.t_end)
+    window = (0.8, args.t_end)
+    results = {"environment": environment(), "arguments": vars(args), "modes": {}}
+    print(f"{'mode':8} {'form':12} {'time [s]':>10}")
+    for mode in modes:
+        res = {}
+        if "kernel" not in args.skip:
+            res["kernel"] = k = kernel_times(case, args.members, mode, args.repeats, window)
+            for form in ("single", "shared", "per_member"):
+                print(f"{mode:8} {form:12} {k[form + '_time_s']:10.3f}")
+            print(
+                f"{mode:8} shared is {k['shared_speedup_vs_per_member']:.2f}x faster than "
+                f"per-member rebuilds ({k['n_particles']} particles, {k['n_steps']} steps)"
+            )
+        if "calibrate" not in args.skip:
+            res["calibrate"] = c = calibrate_times(case, args.members, mode, window)
+            for key, v in c.items():
+                print(
+                    f"{mode:8} calibrate {key}: {v['wall_time_s']:.1f} s, "
+                    f"{v['iterations']} iterations"
+                )
+        results["modes"][mode] = res
+    if args.json:
+        write_json(args.json, results)
+    return results
+
+
+if __name__ == "__main__":
+    main()
