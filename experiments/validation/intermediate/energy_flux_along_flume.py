@@ -1,0 +1,97 @@
+"""Where the regular-wave height is lost: the mean wave-energy flux through sections of a run.
+
+    python experiments/validation/intermediate/energy_flux_along_flume.py RUN [RUN ...]
+
+RUN is a stored validation run without its suffix (``OUT/runs/regular_T1_H0.06_d0.21_dp0.0075``:
+``RUN.nc`` holds the records, ``RUN_snapshots.nc`` the particles). For vertical sections at
+``SECTIONS`` wavelengths from the paddle's mean position, the mean energy flux
+
+    F(x) = < sum_b V_b (p_b + rho0 g z_b + rho0 |v_b|^2 / 2) u_b > / (2 half)   [W/m]
+
+over the fluid particles b within ``half`` = 1.5 dp of the section (V_b = m_b / rho_b, p the
+particle pressure) is averaged over the whole periods of the snapshots in the section's steady
+window (``sphjax.steady_window``) and divided by the linear flux of the target (Biesel) height,
+rho0 g H^2 cg / 8. With no dissipation F is the same at every section and equals the mean
+power of the paddle; F at the first section (0.04 L, where the evanescent modes carry no mean
+flux) is the paddle's power. For comparison, each line also gives (H_gauge / H)^2 at the run's
+gauges (column-gauge first-harmonic height, ``sphjax._analysis.steady_height``). One JSON line
+per run; the lines measured on this project's 2-core CPU are in
+``energy_flux_along_flume.jsonl`` beside this script. A study, not a check.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import xarray as xr
+
+from sphjax._analysis import steady_height, steady_window
+from sphjax._theory import group_speed, wavenumber
+
+SECTIONS = (0.04, 0.08, 0.16, 0.25, 0.37, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)  # [wavelengths]
+RHO0, G = 1000.0, 9.81  # [kg/m^3], [m/s^2]
+
+
+def section_flux(snaps, mass, dp: float, xs: float, t0: float, t1: float, period: float):
+    """Mean energy flux [W/m] through the section x = xs over whole periods in [t0, t1]."""
+    ts = snaps.snapshot_time.values
+    n_periods = int(np.floor((t1 - t0) / period + 1e-9))
+    sel = np.flatnonzero((ts >= t0) & (ts < t0 + n_periods * period - 1e-9))
+    half = 1.5 * dp
+    flux = []
+    for i in sel:
+        x, z = snaps.x.values[i], snaps.z.values[i]
+        u, w = snaps.u.values[i], snaps.w.values[i]
+        rho, p = snaps.rho.values[i], snaps.p.values[i]
+        m = snaps.active.values[i].astype(bool) & (np.abs(x - xs) < half)
+        energy = p[m] + RHO0 * G * z[m] + 0.5 * RHO0 * (u[m] ** 2 + w[m] ** 2)
+        flux.append(np.sum(mass[m] / rho[m] * energy * u[m]) / (2 * half))
+    return float(np.mean(flux)), n_periods, len(sel)
+
+
+def study(run: str) -> dict:
+    with xr.open_dataset(f"{run}.nc", engine="h5netcdf") as ds:
+        records = ds.load()
+    snaps = xr.open_dataset(f"{run}_snapshots.nc", engine="h5netcdf").load()
+    config = json.loads(records.attrs["configuration"])
+    wm, tank = config["wavemaker"], config["tank"]
+    period, height, depth, dp = wm["period"], wm["height"], tank["depth"], tank["dp"]
+    wavelength = 2 * np.pi / float(wavenumber(period, depth))
+    cg = float(group_speed(period, depth))
+    linear_flux = RHO0 * G * height**2 / 8 * cg  # [W/m]
+    # Fluid masses from the initial density (the particles keep their masses).
+    mass = snaps.rho.values[0] * dp * dp
+    t_end = float(snaps.snapshot_time.values[-1])
+    sections = {}
+    for s in SECTIONS:
+        xs = s * wavelength
+        t0, t1 = steady_window(config, xs, t_end)
+        if t1 - t0 < 2 * period:
+            continue
+        flux, n_periods, n_snaps = section_flux(snaps, mass, dp, xs, t0, t1, period)
+        sections[str(s)] = {"F/F_linear": round(flux / linear_flux, 4), "periods": n_periods}
+    gauges = {}
+    for g, xg in enumerate(records.gauge_x.values):
+        h = steady_height(config, records.time.values, records.eta.values[:, g], float(xg), period)
+        gauges[str(round(float(xg) / wavelength, 2))] = round((h / height) ** 2, 4)
+    return {
+        "run": run.rsplit("/", 1)[-1],
+        "period_s": period,
+        "height_m": height,
+        "depth_m": depth,
+        "dp_m": dp,
+        "wavelength_m": round(wavelength, 4),
+        "linear_flux_W_per_m": round(linear_flux, 4),
+        "snapshot_dt_s": float(np.diff(snaps.snapshot_time.values[:2])[0]),
+        "flux at x/L": sections,
+        "(H_gauge/H)^2 at x/L": gauges,
+    }
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    for run in sys.argv[1:]:
+        print(json.dumps(study(run)), flush=True)
