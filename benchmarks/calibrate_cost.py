@@ -2,13 +2,15 @@
 
     python benchmarks/calibrate_cost.py [--json OUT.json] [--members 2] [--modes forward,reverse]
                                         [--dp 0.04] [--length 1.0] [--t-end 1.6] [--repeats 2]
+                                        [--skip kernel|calibrate]
 
 The flume is the test suite's tiny calibration flume (``--length`` x 0.2 m, ``--dp``, T = 0.8 s,
 artificial viscosity 0.1, gauge at half the length, window from 0.8 s to ``--t-end``).
 
 (a) The kernel of one calibration iteration, per mode: the first-harmonic height and its
 derivative in log-stroke (``jax.jvp`` for forward, ``jax.vjp`` for reverse) for ``--members``
-strokes, jitted and ``jax.vmap``-ed, best of ``--repeats`` after a warm-up, in three forms:
+strokes (``sphjax._calibrate.make_member_step``, what ``calibrate`` runs per iteration), jitted
+and ``jax.vmap``-ed, best of ``--repeats`` after a warm-up, in three forms:
 ``single`` (one member, no vmap, times B), ``shared`` (the rollout built with
 ``batch_axis=MEMBER_AXIS`` and vmapped with that axis name: the members share each
 neighbour-rebuild decision, what ``sphjax.calibrate`` runs) and ``per_member`` (the rollout
@@ -18,7 +20,9 @@ same run.
 
 (b) ``sphjax.calibrate`` itself from 0.036 m towards the height of a planted 0.03 m stroke, for
 one target and for ``--members`` targets at once, per mode: wall time (compile included) and
-iterations.
+iterations. The targets are identical, so the members move alike and the shared decision
+rebuilds no more often than one member would; members that differ more rebuild a little more
+often than each would alone.
 """
 
 from __future__ import annotations
@@ -66,44 +70,30 @@ def kernel_times(case, members: int, mode: str, repeats: int, window) -> dict:
     import jax
     import jax.numpy as jnp
 
-    from sphjax._calibrate import make_height_fn, window_weights
+    from sphjax._calibrate import make_member_step, window_weights
     from sphjax._neighbors import MEMBER_AXIS
     from sphjax._rollout import make_rollout
 
     gauge = case.gauges.x[0]
-
-    def member_fn(rollout):
-        height = make_height_fn(rollout, gauge)
-        weights = jnp.asarray(window_weights(rollout.times, window))
-
-        def member(log_s):
-            def h(x):
-                return height(rollout.params._replace(stroke=jnp.exp(x)), weights)
-
-            if mode == "forward":
-                (value, _), (dh, _) = jax.jvp(h, (log_s,), (jnp.ones_like(log_s),))
-            else:
-                value, vjp, _ = jax.vjp(h, log_s, has_aux=True)
-                (dh,) = vjp(jnp.ones_like(value))
-            return value, dh
-
-        return member
-
-    log_s = jnp.log(jnp.linspace(0.6 * START, START, members, dtype=jnp.float32))
     single = make_rollout(case, max_stroke=0.08)
     shared = make_rollout(case, max_stroke=0.08, batch_axis=MEMBER_AXIS)
-    one = jax.jit(member_fn(single))
+    weights = jnp.asarray(window_weights(single.times, window), jnp.float32)
+    log_s = jnp.log(jnp.linspace(0.6 * START, START, members, dtype=jnp.float32))
+    period = jnp.full((members,), PERIOD, jnp.float32)
+    batch_weights = jnp.broadcast_to(weights, (members,) + weights.shape)
+    target = jnp.full((members,), 0.01, jnp.float32)  # any: the loss is not what is timed
+    one = jax.jit(make_member_step(single, gauge, mode))
+    vmapped_shared = jax.jit(jax.vmap(make_member_step(shared, gauge, mode), axis_name=MEMBER_AXIS))
+    vmapped_per_member = jax.jit(jax.vmap(make_member_step(single, gauge, mode)))
+    batch = (log_s, period, batch_weights, target)
     forms = {
-        "single": lambda: [one(x) for x in log_s],
-        "shared": (lambda f: lambda: f(log_s))(
-            jax.jit(jax.vmap(member_fn(shared), axis_name=MEMBER_AXIS))
-        ),
-        "per_member": (lambda f: lambda: f(log_s))(jax.jit(jax.vmap(member_fn(single)))),
+        "single": lambda: [one(*(a[b] for a in batch)) for b in range(members)],
+        "shared": lambda: vmapped_shared(*batch),
+        "per_member": lambda: vmapped_per_member(*batch),
     }
     out = {f"{name}_time_s": _best(fn, repeats) for name, fn in forms.items()}
-    n_steps = single.setup.n_outputs * single.setup.steps_per_output
     out["n_particles"] = int(single.setup.layout.position.shape[0])
-    out["n_steps"] = int(n_steps)
+    out["n_steps"] = int(single.setup.n_outputs * single.setup.steps_per_output)
     out["shared_speedup_vs_per_member"] = out["per_member_time_s"] / out["shared_time_s"]
     out["shared_over_single"] = out["shared_time_s"] / out["single_time_s"]
     return out
@@ -160,6 +150,10 @@ def main(argv=None) -> dict:
             ap.error(f"--modes: {m!r} is not one of forward, reverse")
     if args.members < 2:
         ap.error(f"--members = {args.members}: must be at least 2")
+    if args.repeats < 1:
+        ap.error(f"--repeats = {args.repeats}: must be at least 1")
+    if args.t_end < 0.8 + PERIOD:
+        ap.error(f"--t-end = {args.t_end}: must be >= {0.8 + PERIOD} s (a period after 0.8 s)")
     case = tiny_case(args.length, args.dp, args.t_end)
     window = (0.8, args.t_end)
     results = {"environment": environment(), "arguments": vars(args), "modes": {}}

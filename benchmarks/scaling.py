@@ -148,7 +148,7 @@ def batched_step_time(setup, strokes, steps: int, repeats: int, batched: bool = 
     ``batched=False``: one member (strokes[0]) without vmap (what ``run``'s chunk runs)."""
     import jax.numpy as jnp
 
-    from sphjax._sweep import MEMBER_AXIS
+    from sphjax._neighbors import MEMBER_AXIS
 
     b = len(strokes)
     dtype = setup.dtype
@@ -204,7 +204,7 @@ def sweep_scaling(n, dtype, t_end, batches, repeats, kernel_steps) -> dict:
         return sphjax.sweep(case, period=[period], stroke=strokes(b), progress=False)
 
     # The sweep's static set-up (largest stroke S0, period T) for the vmapped-step timings.
-    from sphjax._sweep import MEMBER_AXIS
+    from sphjax._neighbors import MEMBER_AXIS
 
     setup = prepare(case, max_stroke=s0, min_period=period)
     # The sweep's own set-up for the vmapped kernels: one neighbour-rebuild decision per batch.

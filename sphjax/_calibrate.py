@@ -88,6 +88,35 @@ class CalibrationResult:
     history: xr.Dataset
 
 
+def make_member_step(rollout: Rollout, gauge_x: float, mode: str):
+    """One calibration iteration of one member, as a pure function.
+
+    Returns ``member(log_s, period, weights, target) -> (height, loss, d loss / d log_s,
+    health)``: log_s the log of the full stroke [log m], period [s], weights the record weights
+    of the measurement window (``window_weights``), target the wished height [m]; height the
+    first-harmonic height at ``gauge_x`` [m] and loss 1/2 (log H - log H*)^2. mode: "forward"
+    (``jax.jvp``) or "reverse" (``jax.vjp``) for the derivative.
+    """
+    if mode not in ("forward", "reverse"):
+        raise ValueError(f"mode = {mode!r}: must be one of 'forward', 'reverse'")
+    height_fn = make_height_fn(rollout, gauge_x)
+
+    def member(log_s, period, weights, target):
+        def height_of(log_s):
+            params = rollout.params._replace(stroke=jnp.exp(log_s), period=period)
+            return height_fn(params, weights)
+
+        if mode == "forward":
+            (h, health), (dh, _) = jax.jvp(height_of, (log_s,), (jnp.ones_like(log_s),))
+        else:
+            (h, vjp, health) = jax.vjp(height_of, log_s, has_aux=True)
+            (dh,) = vjp(jnp.ones_like(h))
+        resid = jnp.log(h) - jnp.log(target)
+        return h, 0.5 * resid**2, resid * dh / h, health  # dh is dH/dlogS
+
+    return member
+
+
 def calibrate(
     case,
     target_height,
@@ -144,27 +173,15 @@ def calibrate(
         raise ValueError(f"max_stroke = {max_stroke}: must exceed the starting stroke {start}")
     # Several members run as one vmapped program whose members share each neighbour-rebuild
     # decision (``batch_axis``): a per-member conditional rebuild would, under vmap, rebuild
-    # every member's list at every step (3.7x slower for two members on 2 CPU cores).
+    # every member's list at every step (a two-target reverse-mode calibration of the test
+    # suite's tiny flume took 130 s that way, 65 s with the shared decision, on 2 CPU cores).
     batch_axis = None if targets.size == 1 else MEMBER_AXIS
     rollout = make_rollout(
         case, max_stroke=max_stroke, min_period=float(periods.min()), batch_axis=batch_axis
     )
     windows = [window or measurement_window(case, gauge_x, t) for t in periods]
     weights = jnp.asarray(np.stack([window_weights(rollout.times, w) for w in windows]))
-    height_fn = make_height_fn(rollout, gauge_x)
-
-    def member(log_s, period_, weight, target):
-        def height_of(log_s):
-            params = rollout.params._replace(stroke=jnp.exp(log_s), period=period_)
-            return height_fn(params, weight)
-
-        if mode == "forward":
-            (h, health), (dh, _) = jax.jvp(height_of, (log_s,), (jnp.ones_like(log_s),))
-        else:
-            (h, vjp, health) = jax.vjp(height_of, log_s, has_aux=True)
-            (dh,) = vjp(jnp.ones_like(h))
-        resid = jnp.log(h) - jnp.log(target)
-        return h, 0.5 * resid**2, resid * dh / h, health  # dh is dH/dlogS
+    member = make_member_step(rollout, gauge_x, mode)
 
     if targets.size == 1:
         # One member: no vmap.

@@ -41,7 +41,8 @@ class Rollout:
 
     setup: the static ``Setup``; times: record times (n_records,) [s]; params: the case's own
     parameters; fn: the pure function (call the object itself); segment_outputs: records per
-    checkpointed segment; neighbor_capacity: the fixed neighbours per particle.
+    checkpointed segment; neighbor_capacity: the fixed neighbours per particle; batch_axis: the
+    vmap axis name its members share neighbour rebuilds over (None: called on one set).
     """
 
     setup: Setup
@@ -50,9 +51,19 @@ class Rollout:
     fn: Any
     segment_outputs: int
     neighbor_capacity: int
+    batch_axis: str | None = None
 
     def __call__(self, params: WavemakerParams):
-        return self.fn(params)
+        try:
+            return self.fn(params)
+        except NameError as err:
+            if self.batch_axis is None or self.batch_axis not in str(err):
+                raise
+            raise ValueError(
+                f"this rollout was built with batch_axis = {self.batch_axis!r}, so it must be "
+                f"called inside jax.vmap(..., axis_name={self.batch_axis!r}); build it without "
+                "batch_axis to call it on one parameter set"
+            ) from err
 
     def with_params(self, **values) -> WavemakerParams:
         """The case's parameters with some replaced, e.g. ``with_params(stroke=0.1)``."""
@@ -98,6 +109,8 @@ def make_rollout(
     every member rebuilding its list at every step (what a per-member conditional becomes under
     ``vmap``). Such a rollout can only be called inside a ``vmap`` with that axis name.
     """
+    if batch_axis is not None and not isinstance(batch_axis, str):
+        raise TypeError(f"batch_axis = {batch_axis!r}: must be an axis name (str) or None")
     stroke0 = case.wavemaker.resolved_stroke(case.tank.depth)
     max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
     setup = prepare(case, max_stroke=max_stroke, min_period=min_period, batch_axis=batch_axis)
@@ -148,7 +161,7 @@ def make_rollout(
         return obs, health
 
     times = np.arange(n_out + 1) * spo * dt
-    return Rollout(setup, times, setup.params, jax.jit(rollout), seg, capacity(nbrs0))
+    return Rollout(setup, times, setup.params, jax.jit(rollout), seg, capacity(nbrs0), batch_axis)
 
 
 def check_health(rollout: Rollout, health) -> None:

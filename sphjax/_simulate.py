@@ -85,7 +85,8 @@ def prepare(
     or calibration sharing this set-up) will use; they size the paddle's room to move and the
     flow-speed allowance of the time step. Default: the case's own.
     batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
-    (sweeps): the neighbour rebuild is then decided once per batch (``_neighbors``).
+    (sweeps, vmapped rollouts, multi-target calibration): the neighbour rebuild is then decided
+    once per batch (``_neighbors``).
     """
     dtype = resolve_dtype(case.solver.dtype)
     const = constants_from_case(case)

@@ -15,6 +15,7 @@ import pytest
 
 import sphjax
 from sphjax._calibrate import make_height_fn, window_weights
+from sphjax._integrator import OK
 from sphjax._neighbors import MEMBER_AXIS
 from sphjax._rollout import check_health, make_rollout
 
@@ -193,10 +194,12 @@ def test_vmapped_rollout_members_share_the_rebuild_decision():
 
     assert n_conds(vmapped, params) > n_conds(jax.vmap(single), params)
     obs, health = vmapped(params)
-    assert not np.any(health["overflow"]) and np.all(health["status"] == 0)
+    assert not np.any(health["overflow"]) and np.all(health["status"] == OK)
     for b, s in enumerate(strokes):
         alone, _ = single(single.with_params(stroke=s))
         np.testing.assert_allclose(obs["eta"][b], alone["eta"], atol=1e-5)
+    with pytest.raises(ValueError, match="must be called inside jax.vmap"):
+        batched(batched.params)
 
 
 def _stroke_derivatives(ro):

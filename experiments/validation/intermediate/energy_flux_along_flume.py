@@ -9,14 +9,17 @@ RUN is a stored validation run without its suffix (``OUT/runs/regular_T1_H0.06_d
     F(x) = < sum_b V_b (p_b + rho0 g z_b + rho0 |v_b|^2 / 2) u_b > / (2 half)   [W/m]
 
 over the fluid particles b within ``half`` = 1.5 dp of the section (V_b = m_b / rho_b, p the
-particle pressure) is averaged over the whole periods of the snapshots in the section's steady
-window (``sphjax.steady_window``) and divided by the linear flux of the target (Biesel) height,
-rho0 g H^2 cg / 8. With no dissipation F is the same at every section and equals the mean
-power of the paddle; F at the first section (0.04 L, where the evanescent modes carry no mean
-flux) is the paddle's power. For comparison, each line also gives (H_gauge / H)^2 at the run's
-gauges (column-gauge first-harmonic height, ``sphjax._analysis.steady_height``). One JSON line
-per run; the lines measured on this project's 2-core CPU are in
-``energy_flux_along_flume.jsonl`` beside this script. A study, not a check.
+particle pressure; rho0 and g from the run's configuration) is averaged over the whole periods
+of the snapshots in the section's steady window (``sphjax.steady_window``) and divided by the
+linear flux of the target (Biesel) height, rho0 g H^2 cg / 8. With no dissipation F is the same
+at every section and equals the mean power of the paddle: F at the first section (0.04 L, where
+the evanescent modes carry no mean flux) is the paddle's power. A section whose slab reaches
+into the paddle's sweep (x - half < S0 / 2 + dp) is left out, and so is one whose steady window
+holds under two periods (gauges likewise). For comparison, each line also gives
+(H_gauge / H)^2 at the run's gauges (column-gauge first-harmonic height,
+``sphjax._analysis.steady_height``). One JSON line per run; the lines measured on this
+project's 2-core CPU are in ``energy_flux_along_flume.jsonl`` beside this script. A study, not
+a check.
 """
 
 from __future__ import annotations
@@ -31,10 +34,9 @@ from sphjax._analysis import steady_height, steady_window
 from sphjax._theory import group_speed, wavenumber
 
 SECTIONS = (0.04, 0.08, 0.16, 0.25, 0.37, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)  # [wavelengths]
-RHO0, G = 1000.0, 9.81  # [kg/m^3], [m/s^2]
 
 
-def section_flux(snaps, mass, dp: float, xs: float, t0: float, t1: float, period: float):
+def section_flux(snaps, mass, dp, xs, t0, t1, period, rho0, g):
     """Mean energy flux [W/m] through the section x = xs over whole periods in [t0, t1]."""
     ts = snaps.snapshot_time.values
     n_periods = int(np.floor((t1 - t0) / period + 1e-9))
@@ -46,9 +48,9 @@ def section_flux(snaps, mass, dp: float, xs: float, t0: float, t1: float, period
         u, w = snaps.u.values[i], snaps.w.values[i]
         rho, p = snaps.rho.values[i], snaps.p.values[i]
         m = snaps.active.values[i].astype(bool) & (np.abs(x - xs) < half)
-        energy = p[m] + RHO0 * G * z[m] + 0.5 * RHO0 * (u[m] ** 2 + w[m] ** 2)
+        energy = p[m] + rho0 * g * z[m] + 0.5 * rho0 * (u[m] ** 2 + w[m] ** 2)
         flux.append(np.sum(mass[m] / rho[m] * energy * u[m]) / (2 * half))
-    return float(np.mean(flux)), n_periods, len(sel)
+    return float(np.mean(flux)), n_periods
 
 
 def study(run: str) -> dict:
@@ -56,25 +58,34 @@ def study(run: str) -> dict:
         records = ds.load()
     snaps = xr.open_dataset(f"{run}_snapshots.nc", engine="h5netcdf").load()
     config = json.loads(records.attrs["configuration"])
-    wm, tank = config["wavemaker"], config["tank"]
+    wm, tank, solver = config["wavemaker"], config["tank"], config["solver"]
     period, height, depth, dp = wm["period"], wm["height"], tank["depth"], tank["dp"]
-    wavelength = 2 * np.pi / float(wavenumber(period, depth))
-    cg = float(group_speed(period, depth))
-    linear_flux = RHO0 * G * height**2 / 8 * cg  # [W/m]
+    if height is None:
+        raise ValueError(f"{run}: wavemaker.height = None; the study needs a target height")
+    rho0, g = solver["rho0"], solver["gravity"]
+    wavelength = 2 * np.pi / float(wavenumber(period, depth, g))
+    cg = float(group_speed(period, depth, g))
+    linear_flux = rho0 * g * height**2 / 8 * cg  # [W/m]
     # Fluid masses from the initial density (the particles keep their masses).
+    if float(snaps.snapshot_time.values[0]) != 0.0:
+        raise ValueError(f"{run}: the first snapshot is not at t = 0; masses need it")
     mass = snaps.rho.values[0] * dp * dp
+    paddle_reach = 0.5 * wm["resolved_stroke"] + dp  # [m] from the paddle's mean position
     t_end = float(snaps.snapshot_time.values[-1])
     sections = {}
     for s in SECTIONS:
         xs = s * wavelength
         t0, t1 = steady_window(config, xs, t_end)
-        if t1 - t0 < 2 * period:
+        if t1 - t0 < 2 * period or xs - 1.5 * dp < paddle_reach:
             continue
-        flux, n_periods, n_snaps = section_flux(snaps, mass, dp, xs, t0, t1, period)
+        flux, n_periods = section_flux(snaps, mass, dp, xs, t0, t1, period, rho0, g)
         sections[str(s)] = {"F/F_linear": round(flux / linear_flux, 4), "periods": n_periods}
     gauges = {}
-    for g, xg in enumerate(records.gauge_x.values):
-        h = steady_height(config, records.time.values, records.eta.values[:, g], float(xg), period)
+    for i, xg in enumerate(records.gauge_x.values):
+        t0, t1 = steady_window(config, float(xg), float(records.time.values[-1]))
+        if t1 - t0 < 2 * period:
+            continue
+        h = steady_height(config, records.time.values, records.eta.values[:, i], float(xg), period)
         gauges[str(round(float(xg) / wavelength, 2))] = round((h / height) ** 2, 4)
     return {
         "run": run.rsplit("/", 1)[-1],
@@ -87,6 +98,7 @@ def study(run: str) -> dict:
         "snapshot_dt_s": float(np.diff(snaps.snapshot_time.values[:2])[0]),
         "flux at x/L": sections,
         "(H_gauge/H)^2 at x/L": gauges,
+        "command": f"python experiments/validation/intermediate/energy_flux_along_flume.py {run}",
     }
 
 
