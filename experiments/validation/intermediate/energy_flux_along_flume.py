@@ -17,9 +17,10 @@ the evanescent modes carry no mean flux) is the paddle's power. A section whose 
 into the paddle's sweep (x - half < S0 / 2 + dp) is left out, and so is one whose steady window
 holds under two periods (gauges likewise). For comparison, each line also gives
 (H_gauge / H)^2 at the run's gauges (column-gauge first-harmonic height,
-``sphjax._analysis.steady_height``). One JSON line per run; the lines measured on this
-project's 2-core CPU are in ``energy_flux_along_flume.jsonl`` beside this script. A study, not
-a check.
+``sphjax._analysis.steady_height``) and the gauges' 2nd and 3rd harmonics (a first-order
+paddle motion also makes free second harmonics, which beat along the flume). One JSON line
+per run; the lines measured on this project's 2-core CPU are in
+``energy_flux_along_flume.jsonl`` beside this script. A study, not a check.
 """
 
 from __future__ import annotations
@@ -53,6 +54,30 @@ def section_flux(snaps, mass, dp, xs, t0, t1, period, rho0, g):
     return float(np.mean(flux)), n_periods
 
 
+def gauge_harmonics(times, eta, t0: float, t1: float, period: float, k: float, depth: float):
+    """Amplitudes of the 2nd and 3rd harmonics over the first's, the bound (Stokes second-order)
+    a2/a1 = k a1 cosh(kd) (2 + cosh 2kd) / (4 sinh^3 kd) of the measured a1 (k [rad/m], depth
+    [m]), and the variance of eta over the first harmonic's (a1^2 / 2), over the whole periods
+    in [t0, t1]."""
+    n_periods = int(np.floor((t1 - t0) / period + 1e-9))
+    sel = (times >= t0) & (times < t0 + n_periods * period - 1e-9)
+    t, y = times[sel], eta[sel] - eta[sel].mean()
+    a = [2 * abs(np.mean(y * np.exp(-2j * np.pi * k * t / period))) for k in (1, 2, 3)]
+    return {
+        "a2/a1": round(a[1] / a[0], 4),
+        "a3/a1": round(a[2] / a[0], 4),
+        "stokes_bound_a2/a1": round(
+            k
+            * a[0]
+            * np.cosh(k * depth)
+            * (2 + np.cosh(2 * k * depth))
+            / (4 * np.sinh(k * depth) ** 3),
+            4,
+        ),
+        "variance/(a1^2/2)": round(float(np.mean(y**2)) / (a[0] ** 2 / 2), 4),
+    }
+
+
 def study(run: str) -> dict:
     with xr.open_dataset(f"{run}.nc", engine="h5netcdf") as ds:
         records = ds.load()
@@ -80,13 +105,18 @@ def study(run: str) -> dict:
             continue
         flux, n_periods = section_flux(snaps, mass, dp, xs, t0, t1, period, rho0, g)
         sections[str(s)] = {"F/F_linear": round(flux / linear_flux, 4), "periods": n_periods}
-    gauges = {}
+    gauges, harmonics = {}, {}
+    times = records.time.values
     for i, xg in enumerate(records.gauge_x.values):
-        t0, t1 = steady_window(config, float(xg), float(records.time.values[-1]))
+        t0, t1 = steady_window(config, float(xg), float(times[-1]))
         if t1 - t0 < 2 * period:
             continue
-        h = steady_height(config, records.time.values, records.eta.values[:, i], float(xg), period)
-        gauges[str(round(float(xg) / wavelength, 2))] = round((h / height) ** 2, 4)
+        key = str(round(float(xg) / wavelength, 2))
+        h = steady_height(config, times, records.eta.values[:, i], float(xg), period)
+        gauges[key] = round((h / height) ** 2, 4)
+        harmonics[key] = gauge_harmonics(
+            times, records.eta.values[:, i], t0, t1, period, 2 * np.pi / wavelength, depth
+        )
     return {
         "run": run.rsplit("/", 1)[-1],
         "period_s": period,
@@ -98,6 +128,7 @@ def study(run: str) -> dict:
         "snapshot_dt_s": float(np.diff(snaps.snapshot_time.values[:2])[0]),
         "flux at x/L": sections,
         "(H_gauge/H)^2 at x/L": gauges,
+        "harmonics at x/L": harmonics,
         "command": f"python experiments/validation/intermediate/energy_flux_along_flume.py {run}",
     }
 
