@@ -31,7 +31,7 @@ import sys
 import numpy as np
 import xarray as xr
 
-from sphjax._analysis import steady_height, steady_window
+from sphjax._analysis import first_harmonic, steady_height, steady_window
 from sphjax._theory import group_speed, wavenumber
 
 SECTIONS = (0.04, 0.08, 0.16, 0.25, 0.37, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)  # [wavelengths]
@@ -62,7 +62,7 @@ def gauge_harmonics(times, eta, t0: float, t1: float, period: float, k: float, d
     n_periods = int(np.floor((t1 - t0) / period + 1e-9))
     sel = (times >= t0) & (times < t0 + n_periods * period - 1e-9)
     t, y = times[sel], eta[sel] - eta[sel].mean()
-    a = [2 * abs(np.mean(y * np.exp(-2j * np.pi * k * t / period))) for k in (1, 2, 3)]
+    a = [first_harmonic(t, y, period / k)[0] for k in (1, 2, 3)]
     return {
         "a2/a1": round(a[1] / a[0], 4),
         "a3/a1": round(a[2] / a[0], 4),
