@@ -428,7 +428,8 @@ class Solver(_Section):
     """Weakly-compressible SPH solver settings (all optional).
 
     Attributes:
-        kernel: smoothing kernel, "wendland" (Wendland C2) or "cubic" (cubic spline).
+        kernel: smoothing kernel, "wendland" (Wendland C2), "wendland_c4" (Wendland C4) or
+            "cubic" (cubic spline); all have support 2h.
         h_factor: smoothing length over particle spacing h / dp [-], in [1, 2.5]. Default 1.6:
             at H/dp = 2 waves lose ~3 % of their height per wavelength, against ~10 % at 1.3.
         sound_speed_coefficient: c0 = coefficient * sqrt(g * depth) [-], in [3, 100].
@@ -466,7 +467,7 @@ class Solver(_Section):
     """
 
     SECTION: ClassVar[str] = "solver"
-    kernel: str = _field("str", "wendland", _one_of("wendland", "cubic"))
+    kernel: str = _field("str", "wendland", _one_of("wendland", "wendland_c4", "cubic"))
     h_factor: float = _field("float", 1.6, _interval(1.0, 2.5))
     sound_speed_coefficient: float = _field("float", 10.0, _interval(3.0, 100.0))
     cfl: float = _field("float", 0.2, _interval(0.0, 0.5, lo_open=True))

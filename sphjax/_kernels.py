@@ -38,6 +38,22 @@ def _wendland_f(r, h):
     return -5.0 * a * t**3 / h**2
 
 
+def _wendland_c4_w(r, h):
+    q = r / h
+    a = 9.0 / (4.0 * math.pi * h**2)
+    t = jnp.clip(1.0 - 0.5 * q, 0.0, None)
+    return a * t**6 * ((35.0 / 12.0) * q**2 + 3.0 * q + 1.0)
+
+
+def _wendland_c4_f(r, h):
+    # dW/dq = -(14/3) a q (1 - q/2)^5 (1 + 5q/2),
+    # so (dW/dr)/r = -(14/3) a (1 - q/2)^5 (1 + 5q/2) / h^2.
+    q = r / h
+    a = 9.0 / (4.0 * math.pi * h**2)
+    t = jnp.clip(1.0 - 0.5 * q, 0.0, None)
+    return -(14.0 / 3.0) * a * t**5 * (1.0 + 2.5 * q) / h**2
+
+
 def _cubic_w(r, h):
     q = r / h
     a = 10.0 / (7.0 * math.pi * h**2)
@@ -56,8 +72,9 @@ def _cubic_f(r, h):
 
 
 WENDLAND = Kernel("wendland", _wendland_w, _wendland_f)
+WENDLAND_C4 = Kernel("wendland_c4", _wendland_c4_w, _wendland_c4_f)
 CUBIC = Kernel("cubic", _cubic_w, _cubic_f)
-KERNELS: dict[str, Kernel] = {k.name: k for k in (WENDLAND, CUBIC)}
+KERNELS: dict[str, Kernel] = {k.name: k for k in (WENDLAND, WENDLAND_C4, CUBIC)}
 
 
 def get_kernel(name: str) -> Kernel:

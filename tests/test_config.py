@@ -220,7 +220,7 @@ def test_wrong_type(section, key, value, expected):
             "solver",
             "kernel",
             "gauss",
-            "solver.kernel = 'gauss': must be one of 'wendland', 'cubic'",
+            "solver.kernel = 'gauss': must be one of 'wendland', 'wendland_c4', 'cubic'",
         ),
         ("solver", "dtype", "float16", "solver.dtype = 'float16': must be one of 'float32'"),
         ("solver", "h_factor", 3.0, "solver.h_factor = 3.0: must be in [1, 2.5]"),

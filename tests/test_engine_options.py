@@ -81,12 +81,13 @@ def test_runs_sharing_a_setup_compile_once():
     "solver",
     [
         {"kernel": "cubic", "h_factor": 1.3},
+        {"kernel": "wendland_c4", "h_factor": 2.0},
         {"shepard_every": 10, "density_diffusion": 0.0},
         {"xsph": 0.5, "laminar_viscosity": 1e-4},
         {"integrator": "verlet"},
         {"shifting": 2.0},
     ],
-    ids=["cubic", "shepard", "xsph+laminar", "verlet", "shifting"],
+    ids=["cubic", "wendland_c4", "shepard", "xsph+laminar", "verlet", "shifting"],
 )
 def test_solver_options_keep_a_still_tank_hydrostatic(solver):
     result = simulate(prepare(_case(solver=solver)))
