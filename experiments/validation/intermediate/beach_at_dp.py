@@ -52,8 +52,7 @@ def main(argv: list[str]) -> int:
     observed = _beach.classify(float(overturn.max()), seaward, height, args.dp)
     facts = result.facts
     line = {
-        "command": "python experiments/validation/intermediate/beach_at_dp.py "
-        + " ".join(argv),
+        "command": "python experiments/validation/intermediate/beach_at_dp.py " + " ".join(argv),
         "slope": label,
         "dp": args.dp,
         "H_biesel": height,
