@@ -1,4 +1,5 @@
-"""Observations of a running flume: gauges, probes, energies and the paddle position.
+"""Observations of a running flume: gauges, probes, energies, and the paddle's position, force
+and power.
 
 All observables are smooth functions of the particle state, so they can be differentiated:
 
@@ -8,7 +9,14 @@ All observables are smooth functions of the particle state, so they can be diffe
 - u, w [m/s] and p [Pa] at a probe: Shepard-normalised SPH interpolation over fluid particles,
   NaN where the probe is dry (kernel sum below half of its interior value);
 - kinetic energy sum 1/2 m |v|^2 and potential energy sum m g (z - z_0) of the active fluid
-  [J per metre width].
+  [J per metre width]; elastic energy sum m (e(rho) - e(rho_init)) of the fluid, with
+  e(rho) = int p / rho^2 drho of the Tait equation (``specific_elastic_energy``): the energy a
+  weakly-compressible fluid stores in compression, part of its energy budget;
+- paddle force: the horizontal force of the paddle particles on the fluid, the sum over
+  paddle-fluid pairs of the momentum equation's pair forces (pressure, artificial and laminar
+  viscosity: ``sphjax._physics.pair_acceleration``) [N per metre width, + toward the flume];
+  paddle power: that force times the paddle velocity [W per metre width], the rate at which
+  the paddle works on the fluid.
 """
 
 from __future__ import annotations
@@ -16,12 +24,23 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
-from ._geometry import FLUID, Layout
+from ._geometry import FLUID, PADDLE, Layout
 from ._kernels import wendland_1d
-from ._physics import SPHConstants, pressure
+from ._physics import SPHConstants, pair_acceleration, pressure, specific_elastic_energy
 from ._wavemaker import paddle_motion
 
-OBSERVATION_NAMES = ("eta", "u", "w", "p", "kinetic_energy", "potential_energy", "paddle_x")
+OBSERVATION_NAMES = (
+    "eta",
+    "u",
+    "w",
+    "p",
+    "kinetic_energy",
+    "potential_energy",
+    "elastic_energy",
+    "paddle_x",
+    "paddle_force",
+    "paddle_power",
+)
 
 
 def make_observer(
@@ -69,6 +88,29 @@ def make_observer(
         interp = [jnp.sum(wgt * q[None, :], axis=1) / safe for q in (*velocity.T, p)]
         return [jnp.where(wet, v, jnp.nan) for v in interp]
 
+    elastic0 = jnp.sum(
+        mass * specific_elastic_energy(jnp.asarray(layout.density[:n_fluid], dtype), const)
+    )
+
+    paddle_rows = np.flatnonzero(layout.kind == PADDLE)
+    paddle_mass = jnp.asarray(layout.mass[paddle_rows], dtype)
+
+    def paddle_force(position, velocity, density, active):
+        """Horizontal force of the paddle on the active fluid [N/m]: all paddle-fluid pairs
+        (the paddle holds a few hundred particles, so a dense pair sum is cheap)."""
+        pos_p, vel_p = position[paddle_rows], velocity[paddle_rows]
+        r_ab = pos_p[:, None, :] - position[None, :n_fluid, :]  # paddle a, fluid b
+        r2 = jnp.sum(r_ab * r_ab, axis=-1)
+        inside = active[None, :n_fluid] & (r2 < const.support**2)
+        r = jnp.sqrt(jnp.where(inside, r2, const.support**2))
+        f = jnp.where(inside, const.kernel.grad_factor(r, const.h), 0.0)
+        acc = pair_acceleration(
+            r_ab, vel_p[:, None, :] - velocity[None, :n_fluid, :], r2, f,
+            density[paddle_rows][:, None], density[None, :n_fluid], mass[None, :], const,
+        )  # fmt: skip
+        # The fluid feels minus the force the paddle particles feel from it.
+        return -jnp.sum(paddle_mass[:, None] * acc[..., 0])
+
     def observe(state, params, t):
         pos = state.position[:n_fluid]
         vel = state.velocity[:n_fluid]
@@ -79,7 +121,10 @@ def make_observer(
         m = jnp.where(active, mass, 0.0)
         ke = 0.5 * jnp.sum(m * jnp.sum(vel * vel, axis=1))
         pe = const.gravity * jnp.sum(m * (pos[:, 1] - z0))
-        paddle_x, _ = paddle_motion(params, t)
+        # Relative to the initial state; parked particles hold their initial density.
+        elastic = jnp.sum(mass * specific_elastic_energy(rho, const)) - elastic0
+        paddle_x, paddle_u = paddle_motion(params, t)
+        force = paddle_force(state.position, state.velocity, state.density, state.active)
         return {
             "eta": eta,
             "u": u,
@@ -87,7 +132,10 @@ def make_observer(
             "p": p,
             "kinetic_energy": ke,
             "potential_energy": pe,
+            "elastic_energy": elastic,
             "paddle_x": paddle_x,
+            "paddle_force": force,
+            "paddle_power": force * paddle_u,
         }
 
     return observe

@@ -19,7 +19,23 @@ VARIABLES = {
         "J m-1",
         "potential energy of the fluid per metre width, relative to the initial state",
     ),
+    "elastic_energy": (
+        ("time",),
+        "J m-1",
+        "elastic (compression) energy of the fluid per metre width, relative to the initial "
+        "state (Tait equation)",
+    ),
     "paddle_x": (("time",), "m", "paddle position relative to its rest position"),
+    "paddle_force": (
+        ("time",),
+        "N m-1",
+        "horizontal force of the paddle on the fluid per metre width (+ toward the flume)",
+    ),
+    "paddle_power": (
+        ("time",),
+        "W m-1",
+        "rate of work of the paddle on the fluid per metre width (force times paddle velocity)",
+    ),
 }
 
 

@@ -63,6 +63,19 @@ def pressure(density, const: SPHConstants):
     return const.b * ((density / const.rho0) ** gamma - 1.0)
 
 
+def specific_elastic_energy(density, const: SPHConstants):
+    """Elastic energy per unit mass e(rho) = int_rho0^rho p(s) / s^2 ds [J/kg] of the Tait
+    equation, written so that float32 keeps its precision near rho0:
+    (B / rho0) ((x^(gamma-1) - 1) / (gamma - 1) + 1 / x - 1), x = rho / rho0; about
+    c0^2 (x - 1)^2 / 2 near rho0."""
+    gamma, x1 = const.gamma, density / const.rho0 - 1.0
+    if gamma == 1.0:
+        power_term = jnp.log1p(x1)
+    else:
+        power_term = jnp.expm1((gamma - 1.0) * jnp.log1p(x1)) / (gamma - 1.0)
+    return const.b / const.rho0 * (power_term - x1 / (1.0 + x1))
+
+
 def sound_speed(density, const: SPHConstants):
     """Local speed of sound c = c0 (rho/rho0)^((gamma-1)/2) [m/s]."""
     exponent = 0.5 * (const.gamma - 1.0)
@@ -197,17 +210,8 @@ def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
             psi * m_b / rho_b, axis=1
         )
 
-    # Momentum: pressure and Monaghan artificial viscosity.
-    coef = pressure(rho_a, const) / rho_a**2 + pressure(rho_b, const) / rho_b**2
-    if const.alpha > 0.0:
-        c_ab = 0.5 * (sound_speed(rho_a, const) + sound_speed(rho_b, const))
-        rho_ab = 0.5 * (rho_a + rho_b)
-        mu = const.h * vr / (r2 + const.eta2)
-        coef = coef + jnp.where(vr < 0.0, -const.alpha * c_ab * mu / rho_ab, 0.0)
-    acc = -jnp.sum((m_b * coef * f)[..., None] * r_ab, axis=1)
-    if const.nu > 0.0:  # laminar viscosity (Lo & Shao 2002)
-        lam = m_b * 4.0 * const.nu * rdotgrad / ((rho_a + rho_b) * (r2 + const.eta2))
-        acc = acc + jnp.sum(lam[..., None] * v_ab, axis=1)
+    # Momentum: pressure, Monaghan artificial viscosity and laminar viscosity.
+    acc = jnp.sum(pair_acceleration(r_ab, v_ab, r2, f, rho_a, rho_b, m_b, const), axis=1)
     moving = pairs.own_fluid[:, 0] & pairs.own_active[:, 0]
     acc = jnp.where(moving[:, None], acc + gravity, 0.0)
 
@@ -219,6 +223,29 @@ def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
     if const.shifting > 0.0:
         drift = drift + jnp.where(moving[:, None], _shifting_velocity(pairs, f, const), 0.0)
     return acc, density_rate, drift
+
+
+def pair_acceleration(r_ab, v_ab, r2, f, rho_a, rho_b, m_b, const: SPHConstants):
+    """Acceleration of particle a due to particle b, (..., 2) [m/s^2], without gravity.
+
+    r_ab = r_a - r_b (..., 2) [m]; v_ab (..., 2) [m/s]; r2 = |r_ab|^2 [m^2]; f = (dW/dr)/r of
+    the pair (0 outside the support) [1/m^4]; rho_a, rho_b [kg/m^3]; m_b [kg/m]. Pressure and
+    Monaghan artificial viscosity (on approaching pairs), plus the laminar viscosity of Lo &
+    Shao (2002) when ``const.nu`` > 0. m_a times it is minus m_b times the reverse pair's, so
+    summed over the pairs of two sets of particles it gives the force between them.
+    """
+    vr = jnp.sum(v_ab * r_ab, axis=-1)
+    coef = pressure(rho_a, const) / rho_a**2 + pressure(rho_b, const) / rho_b**2
+    if const.alpha > 0.0:
+        c_ab = 0.5 * (sound_speed(rho_a, const) + sound_speed(rho_b, const))
+        rho_ab = 0.5 * (rho_a + rho_b)
+        mu = const.h * vr / (r2 + const.eta2)
+        coef = coef + jnp.where(vr < 0.0, -const.alpha * c_ab * mu / rho_ab, 0.0)
+    acc = -(m_b * coef * f)[..., None] * r_ab
+    if const.nu > 0.0:
+        lam = m_b * 4.0 * const.nu * r2 * f / ((rho_a + rho_b) * (r2 + const.eta2))
+        acc = acc + lam[..., None] * v_ab
+    return acc
 
 
 # Free-surface thresholds of particle shifting on the position divergence div r (2 inside the
@@ -339,9 +366,11 @@ __all__ = [
     "compute_rates",
     "constants_from_case",
     "make_hydrostatic_density",
+    "pair_acceleration",
     "pressure",
     "resolve_pair_block",
     "shepard_filter",
     "sound_speed",
+    "specific_elastic_energy",
     "stable_time_step",
 ]

@@ -522,9 +522,10 @@ def sweep(
     ``prepare(case, max_stroke=..., min_period=...)`` of the same values.
 
     Returns an ``xarray.Dataset`` with dims (period, stroke | height, time, gauge | probe):
-    ``eta``, ``u``, ``w``, ``p``, ``kinetic_energy``, ``potential_energy``, ``paddle_x`` (as
-    ``sphjax.run``), ``wave_height(period, stroke|height, gauge)`` [m] (first-harmonic height in
-    each member's ``steady_window``, NaN where it holds < 2 periods) and, for a height sweep,
+    ``eta``, ``u``, ``w``, ``p``, ``kinetic_energy``, ``potential_energy``, ``elastic_energy``,
+    ``paddle_x``, ``paddle_force``, ``paddle_power`` (as ``sphjax.run``),
+    ``wave_height(period, stroke|height, gauge)`` [m] (first-harmonic height in each
+    member's ``steady_window``, NaN where it holds < 2 periods) and, for a height sweep,
     ``stroke(period, height)`` [m]. A blow-up of any member raises ``SimulationError`` naming
     the member (its ``result``: the Dataset up to the failure); Ctrl-C returns the records so
     far, marked incomplete, with a warning (local scheduler).

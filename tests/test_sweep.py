@@ -20,7 +20,18 @@ from sphjax._sweep import sweep
 
 PERIODS, STROKES = [0.8, 1.0], [0.02, 0.04]
 MAX_STROKE, MIN_PERIOD = 0.04, 0.8
-COMPARED = ("eta", "u", "w", "p", "kinetic_energy", "potential_energy", "paddle_x")
+COMPARED = (
+    "eta",
+    "u",
+    "w",
+    "p",
+    "kinetic_energy",
+    "potential_energy",
+    "elastic_energy",
+    "paddle_x",
+    "paddle_force",
+    "paddle_power",
+)
 
 CASE = {
     "tank": {"length": 1.0, "depth": 0.2, "dp": 0.04},

@@ -1,0 +1,85 @@
+"""The paddle's force and power on the fluid, and the fluid's elastic energy: against the
+hydrostatic thrust, Biesel's wave-energy flux and the Tait equation."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sphjax
+from sphjax._physics import SPHConstants, specific_elastic_energy
+from sphjax._theory import group_speed
+
+RHO0, G, DEPTH = 1000.0, 9.81, 0.2
+
+
+def _case(dp, **sections):
+    base = {
+        "tank": {"length": 0.6, "depth": DEPTH, "dp": dp},
+        "gauges": {"x": [0.3]},
+        "run": {"t_end": 1.0, "output_dt": 0.05, "progress": False},
+    }
+    for key, value in sections.items():
+        base[key] = {**base.get(key, {}), **value}
+    return sphjax.Case.from_dict(base)
+
+
+def test_still_water_pushes_on_the_paddle_with_the_hydrostatic_thrust():
+    """rho g d^2 / 2 per metre width, to the SPH pair sums' accuracy at the free surface:
+    measured 5.7 % low at d/dp = 10 and 2.9 % at d/dp = 20 (the error halves with dp)."""
+    thrust = RHO0 * G * DEPTH**2 / 2
+    errors = {}
+    for dp in (0.02, 0.01):
+        ds = sphjax.run(_case(dp, wavemaker={"kind": "none"}))
+        assert ds.paddle_force.attrs["units"] == "N m-1"
+        force = float(ds.paddle_force.values[-10:].mean())
+        errors[dp] = abs(force / thrust - 1)
+        np.testing.assert_array_equal(ds.paddle_power.values, 0.0)  # the paddle is at rest
+        assert ds.elastic_energy.values[0] == 0.0  # relative to the initial state
+    assert errors[0.02] < 0.07 and errors[0.01] < 0.04
+    assert errors[0.01] < 0.6 * errors[0.02]
+
+
+def test_paddle_power_is_the_biesel_wave_energy_flux():
+    """Linear wavemaker theory: the mean rate of work of the piston equals the energy flux
+    rho g H^2 cg / 8 of the wave it makes. Measured 1.047 of it (H/dp = 2, T = 0.8 s,
+    d = 0.2 m; two periods after a one-period ramp, before the reflection returns): the
+    paddle delivers Biesel's power; the waves' height deficit arises in the fluid."""
+    height, period = 0.04, 0.8
+    case = _case(
+        0.02,
+        tank={"length": 2.0},
+        wavemaker={"period": period, "height": height, "ramp_periods": 1.0},
+        run={"t_end": 3.2, "output_dt": 0.01},
+    )
+    ds = sphjax.run(case)
+    assert ds.paddle_power.attrs["units"] == "W m-1"
+    t = ds.time.values
+    steady = (t >= 2 * period) & (t < 4 * period - 1e-9)
+    flux = RHO0 * G * height**2 * float(group_speed(period, DEPTH)) / 8
+    assert float(ds.paddle_power.values[steady].mean()) == pytest.approx(flux, rel=0.10)
+    # Power is force times the paddle velocity (the derivative of paddle_x).
+    u = np.gradient(ds.paddle_x.values, t)
+    np.testing.assert_allclose(
+        ds.paddle_power.values[steady],
+        ds.paddle_force.values[steady] * u[steady],
+        atol=0.05 * np.abs(ds.paddle_power.values).max(),
+    )
+
+
+@pytest.mark.parametrize("gamma", [7.0, 1.0])
+def test_specific_elastic_energy_is_the_integral_of_p_over_rho_squared(gamma):
+    const = SPHConstants(
+        kernel=None, h=0.01, c0=14.0, rho0=RHO0, gamma=gamma, gravity=G, alpha=0.0,
+        nu=0.0, delta=0.0, xsph=0.0, shepard_every=0,
+    )  # fmt: skip
+    for rho in (980.0, 999.0, 1000.0, 1001.0, 1020.0):
+        s = np.linspace(RHO0, rho, 20001)
+        exact = np.trapezoid(const.b * ((s / RHO0) ** gamma - 1) / s**2, s)
+        got = float(specific_elastic_energy(np.float64(rho), const))
+        assert got == pytest.approx(exact, rel=1e-6, abs=1e-12)
+    # Near rho0 it is c0^2 (x - 1)^2 / 2, and float32 keeps it to 1 %.
+    x1 = 1e-3
+    got32 = float(specific_elastic_energy(np.float32(RHO0 * (1 + x1)), const))
+    assert got32 == pytest.approx(const.c0**2 * x1**2 / 2, rel=0.01)
+    assert math.isfinite(got32)
