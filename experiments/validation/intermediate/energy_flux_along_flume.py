@@ -13,10 +13,11 @@ particle pressure; rho0 and g from the run's configuration) is averaged over the
 of the snapshots in the section's steady window (``sphjax.steady_window``) and divided by the
 linear flux of the target (Biesel) height, rho0 g H^2 cg / 8. With no dissipation F is the same
 at every section and equals the mean power of the paddle: F at the first section (0.04 L, where
-the evanescent modes carry no mean flux) is the paddle's power. A section whose slab reaches
-into the paddle's sweep (x - half < S0 / 2 + dp) is left out, and so is one whose steady window
-holds under two periods (gauges likewise). For comparison, each line also gives
-(H_gauge / H)^2 at the run's gauges (column-gauge first-harmonic height,
+the evanescent modes carry no mean flux) should be the paddle's power; runs recorded with
+``paddle_power`` also give the paddle's own mean rate of work over its steady window. A
+section whose slab reaches into the paddle's sweep (x - half < S0 / 2 + dp) is left out, and
+so is one whose steady window holds under two periods (gauges likewise). For comparison, each
+line also gives (H_gauge / H)^2 at the run's gauges (column-gauge first-harmonic height,
 ``sphjax._analysis.steady_height``) and the gauges' 2nd and 3rd harmonics (a first-order
 paddle motion also makes free second harmonics, which beat along the flume). One JSON line
 per run; the lines measured on this project's 2-core CPU are in
@@ -107,6 +108,15 @@ def study(run: str) -> dict:
         sections[str(s)] = {"F/F_linear": round(flux / linear_flux, 4), "periods": n_periods}
     gauges, harmonics = {}, {}
     times = records.time.values
+    # The paddle's own mean rate of work (runs recorded since ``paddle_power`` exists), over
+    # whole periods of its steady window: the exact power input of the discrete system.
+    paddle = None
+    if "paddle_power" in records:
+        t0, t1 = steady_window(config, 0.0, float(times[-1]))
+        n_periods = int(np.floor((t1 - t0) / period + 1e-9))
+        sel = (times >= t0) & (times < t0 + n_periods * period - 1e-9)
+        power = float(np.mean(records.paddle_power.values[sel]))
+        paddle = {"P/F_linear": round(power / linear_flux, 4), "periods": n_periods}
     for i, xg in enumerate(records.gauge_x.values):
         t0, t1 = steady_window(config, float(xg), float(times[-1]))
         if t1 - t0 < 2 * period:
@@ -126,6 +136,7 @@ def study(run: str) -> dict:
         "wavelength_m": round(wavelength, 4),
         "linear_flux_W_per_m": round(linear_flux, 4),
         "snapshot_dt_s": float(np.diff(snaps.snapshot_time.values[:2])[0]),
+        "paddle power": paddle,
         "flux at x/L": sections,
         "(H_gauge/H)^2 at x/L": gauges,
         "harmonics at x/L": harmonics,
