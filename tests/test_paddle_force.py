@@ -55,7 +55,10 @@ def test_paddle_power_is_the_biesel_wave_energy_flux():
     ds = sphjax.run(case)
     assert ds.paddle_power.attrs["units"] == "W m-1"
     t = ds.time.values
-    steady = (t >= 2 * period) & (t < 4 * period - 1e-9)
+    # Whole periods by record index (output_dt = T / 80): the mean is small against the
+    # hydrostatic thrust times the paddle velocity, so one sample more or less would matter.
+    k = np.round(t / 0.01).astype(int)
+    steady = (k >= 160) & (k < 320)
     flux = RHO0 * G * height**2 * float(group_speed(period, DEPTH)) / 8
     assert float(ds.paddle_power.values[steady].mean()) == pytest.approx(flux, rel=0.10)
     # Power is force times the paddle velocity (the derivative of paddle_x).

@@ -112,9 +112,14 @@ def study(run: str) -> dict:
     # whole periods of its steady window: the exact power input of the discrete system.
     paddle = None
     if "paddle_power" in records:
+        # Select whole periods by record index: the power is the small mean of a large
+        # oscillation (the hydrostatic thrust times the paddle velocity), so one sample too
+        # many or too few, from a float comparison of times, shifts it by tens of percent.
         t0, t1 = steady_window(config, 0.0, float(times[-1]))
         n_periods = int(np.floor((t1 - t0) / period + 1e-9))
-        sel = (times >= t0) & (times < t0 + n_periods * period - 1e-9)
+        dt_out = float(times[1] - times[0])
+        k, k0 = np.round(times / dt_out).astype(int), int(round(t0 / dt_out))
+        sel = (k >= k0) & (k < k0 + int(round(n_periods * period / dt_out)))
         power = float(np.mean(records.paddle_power.values[sel]))
         paddle = {"P/F_linear": round(power / linear_flux, 4), "periods": n_periods}
     for i, xg in enumerate(records.gauge_x.values):
