@@ -2,7 +2,13 @@
 
 __version__ = "0.1.0"
 
-from ._analysis import first_harmonic, steady_window, wave_height, zero_crossing_height
+from ._analysis import (
+    first_harmonic,
+    mean_paddle_power,
+    steady_window,
+    wave_height,
+    zero_crossing_height,
+)
 from ._api import run
 from ._calibrate import CalibrationResult, calibrate
 from ._config import (
@@ -74,6 +80,7 @@ __all__ = [
     "piston_height",
     "piston_stroke",
     "run",
+    "mean_paddle_power",
     "steady_window",
     "sweep",
     "wave_height",

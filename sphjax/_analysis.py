@@ -130,3 +130,42 @@ def steady_height(
     if method == "harmonic":
         return float(2.0 * first_harmonic(t, y, period)[0])
     return zero_crossing_height(t, y)
+
+
+def mean_paddle_power(
+    ds,
+    *,
+    period: float | None = None,
+    window: tuple[float, float] | None = None,
+    min_periods: float = 2.0,
+) -> float:
+    """Mean rate of work of the paddle on the fluid [W/m] over whole periods of a run.
+
+    ds: a run's Dataset (``paddle_power``, ``paddle_force`` records). period [s] defaults to
+    the wavemaker's; window (t0, t1) [s] to the paddle's ``steady_window`` (after the ramp,
+    before the reflection returns). The mean is taken over the whole periods from t0, chosen
+    by record index, and the hydrostatic thrust times the mean paddle velocity of the selected
+    samples is removed: the power is a small mean of a large oscillation, so one sample more
+    or less would otherwise shift it (by tens of percent per period). Compare it with the
+    linear wave-energy flux rho g H^2 cg / 8 of Biesel's height. Raises ValueError if the
+    window holds fewer than ``min_periods`` periods.
+    """
+    config = json.loads(ds.attrs["configuration"])
+    period = config["wavemaker"]["period"] if period is None else period
+    if period is None:
+        raise ValueError("period = None: this case has no wavemaker period; pass period=...")
+    times = np.asarray(ds.time.values, float)
+    t0, t1 = window or steady_window(config, 0.0, float(times[-1]))
+    n_periods = math.floor((t1 - t0) / period + 1e-9)
+    if n_periods < min_periods:
+        raise ValueError(
+            f"window = ({t0:.3g}, {t1:.3g}) s holds {(t1 - t0) / period:.2f} periods; at least "
+            f"{min_periods} are needed (run longer, or lengthen the tank to delay the reflection)"
+        )
+    dt_out = float(times[1] - times[0])
+    first = int(np.searchsorted(times, t0 - 1e-6 * dt_out))
+    count = int(round(n_periods * period / dt_out))
+    power = np.asarray(ds.paddle_power.values[first : first + count], float)
+    force = np.asarray(ds.paddle_force.values[first : first + count], float)
+    velocity = np.divide(power, force, out=np.zeros_like(power), where=force != 0.0)
+    return float(np.mean(power - np.mean(force) * velocity))

@@ -60,7 +60,17 @@ def test_paddle_power_is_the_biesel_wave_energy_flux():
     k = np.round(t / 0.01).astype(int)
     steady = (k >= 160) & (k < 320)
     flux = RHO0 * G * height**2 * float(group_speed(period, DEPTH)) / 8
-    assert float(ds.paddle_power.values[steady].mean()) == pytest.approx(flux, rel=0.10)
+    mean_power = float(ds.paddle_power.values[steady].mean())
+    assert mean_power == pytest.approx(flux, rel=0.10)
+    # sphjax.mean_paddle_power: the same whole periods, found from a window in seconds, and
+    # unmoved by a window edge that a float comparison could put one sample off.
+    window = (2 * period, 4 * period)
+    helper = sphjax.mean_paddle_power(ds, window=window)
+    assert helper == pytest.approx(mean_power, rel=1e-3)
+    shifted = sphjax.mean_paddle_power(ds, window=(2 * period + 0.004, 4 * period + 0.004))
+    assert shifted == pytest.approx(mean_power, rel=0.03)
+    with pytest.raises(ValueError, match="holds 1.00 periods; at least 2"):
+        sphjax.mean_paddle_power(ds, window=(2 * period, 3 * period))
     # Power is force times the paddle velocity (the derivative of paddle_x).
     u = np.gradient(ds.paddle_x.values, t)
     np.testing.assert_allclose(
