@@ -32,7 +32,7 @@ import sys
 import numpy as np
 import xarray as xr
 
-from sphjax._analysis import first_harmonic, steady_height, steady_window
+from sphjax._analysis import first_harmonic, mean_paddle_power, steady_height, steady_window
 from sphjax._theory import group_speed, wavenumber
 
 SECTIONS = (0.04, 0.08, 0.16, 0.25, 0.37, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)  # [wavelengths]
@@ -108,19 +108,13 @@ def study(run: str) -> dict:
         sections[str(s)] = {"F/F_linear": round(flux / linear_flux, 4), "periods": n_periods}
     gauges, harmonics = {}, {}
     times = records.time.values
-    # The paddle's own mean rate of work (runs recorded since ``paddle_power`` exists), over
-    # whole periods of its steady window: the exact power input of the discrete system.
+    # The paddle's own mean rate of work over whole periods of its steady window (runs
+    # recorded since ``paddle_power`` exists): the exact power input of the discrete system.
     paddle = None
     if "paddle_power" in records:
-        # Select whole periods by record index: the power is the small mean of a large
-        # oscillation (the hydrostatic thrust times the paddle velocity), so one sample too
-        # many or too few, from a float comparison of times, shifts it by tens of percent.
         t0, t1 = steady_window(config, 0.0, float(times[-1]))
         n_periods = int(np.floor((t1 - t0) / period + 1e-9))
-        dt_out = float(times[1] - times[0])
-        k, k0 = np.round(times / dt_out).astype(int), int(round(t0 / dt_out))
-        sel = (k >= k0) & (k < k0 + int(round(n_periods * period / dt_out)))
-        power = float(np.mean(records.paddle_power.values[sel]))
+        power = mean_paddle_power(records)
         paddle = {"P/F_linear": round(power / linear_flux, 4), "periods": n_periods}
     for i, xg in enumerate(records.gauge_x.values):
         t0, t1 = steady_window(config, float(xg), float(times[-1]))
