@@ -15,23 +15,13 @@ import pytest
 import xarray as xr
 
 import sphjax
+from sphjax._observe import OBSERVATION_NAMES
 from sphjax._simulate import prepare, simulate
 from sphjax._sweep import sweep
 
 PERIODS, STROKES = [0.8, 1.0], [0.02, 0.04]
 MAX_STROKE, MIN_PERIOD = 0.04, 0.8
-COMPARED = (
-    "eta",
-    "u",
-    "w",
-    "p",
-    "kinetic_energy",
-    "potential_energy",
-    "elastic_energy",
-    "paddle_x",
-    "paddle_force",
-    "paddle_power",
-)
+COMPARED = OBSERVATION_NAMES  # every record a run writes
 
 CASE = {
     "tank": {"length": 1.0, "depth": 0.2, "dp": 0.04},

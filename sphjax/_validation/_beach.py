@@ -192,6 +192,28 @@ def breaking_onset(times, measures, slope: float) -> dict:
     return {"time": float("nan"), "x": float("nan"), "depth": float("nan")}
 
 
+def observe_breaking(snapshots, slope: float, dp: float, height: float) -> dict:
+    """The breaking measures of a run's snapshots and the observed breaker type.
+
+    Returns ``measures`` (per snapshot, :func:`breaking_measures`), ``overturn`` and
+    ``crest_ratio`` (arrays over the snapshots), ``seaward`` and ``flat`` (largest B
+    where the depth is at least H, and over the flat bed), ``onset`` (:func:`breaking_onset`)
+    and ``observed`` (:func:`classify`).
+    """
+    measures = [breaking_measures(s, slope, dp, height) for s in snapshots]
+    overturn = np.array([m["overturn"] for m in measures])
+    seaward = max(m["crest_ratio_seaward"] for m in measures)
+    return {
+        "measures": measures,
+        "overturn": overturn,
+        "crest_ratio": np.array([m["crest_ratio"] for m in measures]),
+        "seaward": seaward,
+        "flat": max(m["crest_ratio_flat"] for m in measures),
+        "onset": breaking_onset([s["time"] for s in snapshots], measures, slope),
+        "observed": classify(float(overturn.max()), seaward, height, dp),
+    }
+
+
 def validate(mode: str, out, progress: bool = False) -> CaseReport:
     dp = SETTINGS[mode]["dp"]
     report = CaseReport(
@@ -217,13 +239,10 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
             snapshots_to_dataset(result),
             Path(out) / f"beach_{label.replace(':', '_')}_snapshots.nc",
         )
-        measures = [breaking_measures(s, slope, dp, pred["height"]) for s in result.snapshots]
-        overturn = np.array([m["overturn"] for m in measures])
-        ratio = np.array([m["crest_ratio"] for m in measures])
-        seaward = max(m["crest_ratio_seaward"] for m in measures)
-        flat = max(m["crest_ratio_flat"] for m in measures)
-        onset = breaking_onset([s["time"] for s in result.snapshots], measures, slope)
-        observed = classify(float(overturn.max()), seaward, pred["height"], dp)
+        seen = observe_breaking(result.snapshots, slope, dp, pred["height"])
+        measures, overturn, ratio = seen["measures"], seen["overturn"], seen["crest_ratio"]
+        seaward, flat, onset = seen["seaward"], seen["flat"], seen["onset"]
+        observed = seen["observed"]
         outcomes.append((label, pred, observed, flat, onset))
         tag = label.replace(":", "_")
         report.check(

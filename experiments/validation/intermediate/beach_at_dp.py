@@ -45,11 +45,10 @@ def main(argv: list[str]) -> int:
         result, _ = run_case(case, progress=True)
     pred = _beach.predicted_types(slope, amplitude)
     height = pred["height"]
-    measures = [_beach.breaking_measures(s, slope, args.dp, height) for s in result.snapshots]
-    overturn = np.array([m["overturn"] for m in measures])
-    seaward = max(m["crest_ratio_seaward"] for m in measures)
-    onset = _beach.breaking_onset([s["time"] for s in result.snapshots], measures, slope)
-    observed = _beach.classify(float(overturn.max()), seaward, height, args.dp)
+    seen = _beach.observe_breaking(result.snapshots, slope, args.dp, height)
+    overturn, seaward, onset, observed = (
+        seen["overturn"], seen["seaward"], seen["onset"], seen["observed"]
+    )  # fmt: skip
     facts = result.facts
     line = {
         "command": "python experiments/validation/intermediate/beach_at_dp.py " + " ".join(argv),
