@@ -203,6 +203,9 @@ def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
     older.attrs["configuration"] = json.dumps(config)
     older.to_netcdf(tmp_path / "tiny.nc", engine="h5netcdf")
     assert "loaded_from" in run_case_cached(case, tmp_path / "tiny", setup=setup)[0].facts
+    # Nor does the progress bar count: it changes no result.
+    shown = case.with_overrides({"run.progress": not case.run.progress})
+    assert "loaded_from" in run_case_cached(shown, tmp_path / "tiny", setup=setup)[0].facts
     # A changed configuration is run again, and replaces the stored run.
     longer = load_case(
         experiments_dir() / "tiny_flume.toml", {"run.t_end": 0.6, "run.snapshot_dt": 0.2}

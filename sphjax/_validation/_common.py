@@ -32,13 +32,16 @@ def run_case(case, *, progress: bool = False, setup=None, params=None):
 def _same_configuration(stored: str | None, case) -> bool:
     """Whether a stored resolved configuration (JSON) describes ``case``. The stored one is
     resolved again first, so that a key added to sphjax since (with its default, the behaviour
-    before the key existed) does not count as a difference."""
+    before the key existed) does not count as a difference; nor does ``run.progress``, which
+    only shows a progress bar and changes no result."""
     from .._config import Case
 
     if stored is None:
         return False
     try:
-        return Case.from_resolved(json.loads(stored)).to_json() == case.to_json()
+        resolved = Case.from_resolved(json.loads(stored))
+        resolved = resolved.with_overrides({"run.progress": case.run.progress})
+        return resolved.to_json() == case.to_json()
     except Exception:  # a key since removed or renamed, or a value no longer allowed
         return False
 
