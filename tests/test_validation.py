@@ -96,12 +96,14 @@ def test_crest_ratio_is_split_by_still_water_depth():
     x, z = np.array(cols).T
     u = np.zeros(len(x))
 
-    def ratios(x_fast):  # one column's top particle at 2 m/s; sqrt(g h) is below 1.4 m/s
+    def snap(x_fast):  # one column's top particle at 2 m/s; sqrt(g h) is below 1.4 m/s
         top = np.flatnonzero(np.isclose(x, x_fast))
         fast = u.copy()
         fast[top[np.argmax(z[top])]] = 2.0
-        snap = {"x": x, "z": z, "u": fast, "active": np.ones(len(x), bool)}
-        return _beach.breaking_measures(snap, slope, dp, height)
+        return {"x": x, "z": z, "u": fast, "active": np.ones(len(x), bool)}
+
+    def ratios(x_fast):
+        return _beach.breaking_measures(snap(x_fast), slope, dp, height)
 
     shallow = xs[np.argmin(np.abs(xs - (x_shore - 0.75 * height / slope)))]  # h = 0.75 H
     m = ratios(shallow)
@@ -111,6 +113,14 @@ def test_crest_ratio_is_split_by_still_water_depth():
     assert m["crest_ratio_seaward"] == m["crest_ratio_flat"] == m["crest_ratio"] > 1.0
     onset = _beach.breaking_onset([1.0, 2.0], [{"crest_ratio": 0.5}, m], slope)
     assert onset["time"] == 2.0 and onset["depth"] == pytest.approx(_beach.DEPTH)
+    # Over a run: B >= 1 seaward of h = H in one snapshot of two, which is enough to rule
+    # out surging; the count says how narrowly.
+    snaps = [{"time": t, **snap(xf)} for t, xf in ((1.0, shallow), (2.0, 0.8))]
+    seen = _beach.observe_breaking(snaps, slope, dp, height)
+    assert seen["seaward_count"] == 1 and seen["seaward"] > 1.0
+    assert seen["observed"] == "spilling"  # no overhang in these snapshots
+    snaps[1] = {"time": 2.0, **snap(shallow)}
+    assert _beach.observe_breaking(snaps, slope, dp, height)["observed"] == "surging"
 
 
 def test_beach_predictions_match_the_thesis_tables():

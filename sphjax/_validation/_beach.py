@@ -197,8 +197,9 @@ def observe_breaking(snapshots, slope: float, dp: float, height: float) -> dict:
 
     Returns ``measures`` (per snapshot, :func:`breaking_measures`), ``overturn`` and
     ``crest_ratio`` (arrays over the snapshots), ``seaward`` and ``flat`` (largest B
-    where the depth is at least H, and over the flat bed), ``onset`` (:func:`breaking_onset`)
-    and ``observed`` (:func:`classify`).
+    where the depth is at least H, and over the flat bed), ``seaward_count`` (how many
+    snapshots have B >= 1 where the depth is at least H: the margin of the surging verdict),
+    ``onset`` (:func:`breaking_onset`) and ``observed`` (:func:`classify`).
     """
     measures = [breaking_measures(s, slope, dp, height) for s in snapshots]
     overturn = np.array([m["overturn"] for m in measures])
@@ -208,6 +209,7 @@ def observe_breaking(snapshots, slope: float, dp: float, height: float) -> dict:
         "overturn": overturn,
         "crest_ratio": np.array([m["crest_ratio"] for m in measures]),
         "seaward": seaward,
+        "seaward_count": sum(m["crest_ratio_seaward"] >= 1.0 for m in measures),
         "flat": max(m["crest_ratio_flat"] for m in measures),
         "onset": breaking_onset([s["time"] for s in snapshots], measures, slope),
         "observed": classify(float(overturn.max()), seaward, height, dp),
@@ -243,7 +245,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         measures, overturn, ratio = seen["measures"], seen["overturn"], seen["crest_ratio"]
         seaward, flat, onset = seen["seaward"], seen["flat"], seen["onset"]
         observed = seen["observed"]
-        outcomes.append((label, pred, observed, flat, onset))
+        outcomes.append((label, pred, observed, flat, onset, seen["seaward_count"]))
         tag = label.replace(":", "_")
         report.check(
             f"slope_{tag}_completed",
@@ -274,6 +276,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
                 float(overturn.max()),
                 float(ratio.max()),
                 seaward,
+                seen["seaward_count"],
                 flat,
                 onset["x"],
                 onset["depth"],
@@ -303,6 +306,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
                 "J max [m]",
                 "B max",
                 "B seaward",
+                "snapshots B seaward >= 1",
                 "B flat bed",
                 "onset x_b [m]",
                 "onset h_b [m]",
@@ -328,7 +332,7 @@ def _explanations(outcomes, dp: float) -> list[str]:
     """Notes that explain, from the measured numbers, where the observed type departs from
     Grilli's prediction."""
     notes = []
-    early = [(label, pred, flat, onset) for label, pred, _, flat, onset in outcomes if flat >= 1]
+    early = [(label, pred, flat, onset) for label, pred, _, flat, onset, _ in outcomes if flat >= 1]
     if early:
         listed = ", ".join(
             f"{label} (B = {flat:.2f} over the flat bed; first breaking at x = {onset['x']:.2f} m, "
@@ -343,12 +347,19 @@ def _explanations(outcomes, dp: float) -> list[str]:
             f"{early[0][1]['relative_height']:.2f} from Biesel at these strokes) more than "
             "the slope."
         )
-    for label, pred, observed, _, _ in outcomes:
+    for label, pred, observed, _, _, count in outcomes:
         if observed != pred["grilli"]:
             notes.append(
                 f"Slope {label}: observed {observed}, Grilli predicts {pred['grilli']} "
                 f"(S0 = {pred['grilli_s0']:.3f}); the surf-similarity xi0 = "
                 f"{pred['iribarren_xi0']:.2f} predicts {pred['iribarren']}."
+            )
+        if 0 < count <= 2:
+            notes.append(
+                f"Slope {label}: the crest outran sqrt(g h) where the still-water depth is at "
+                f"least H in only {count} snapshot(s), so the verdict that the waves are not "
+                f"surging is marginal: without those {count} snapshot(s) the same run would "
+                "read surging."
             )
     notes.append(
         f"J is counted in columns of dp = {dp:g} m and B is sampled every T/30: a thin jet "
