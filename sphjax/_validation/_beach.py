@@ -29,9 +29,11 @@ so on slopes that steep this rule can call a late plunger surging;
 otherwise **plunging** if J >= max(3 dp, 0.5 H) (a jet overturns ahead of the crest by at
 least half the wave height); otherwise **spilling** (the crest breaks without such a jet).
 
-The breaking is chaotic and these measures are sampled: two full runs (dp = 0.01 m) at code
-versions with the same physics gave J max = 0.02 and 0.04 m on the 1:8 slope and 0.06 and
-0.05 m on the 1:15 slope, against 0.5 H = 0.032 and 0.063 m.
+The breaking is chaotic and these measures are sampled: two runs at dp = 0.01 m (the full
+mode's resolution before it became 0.005 m) at code versions with the same physics gave
+J max = 0.02 and 0.04 m on the 1:8 slope and 0.06 and 0.05 m on the 1:15 slope, against
+0.5 H = 0.032 and 0.063 m: at that resolution the 1:15 jet is five or six columns long and
+the type hangs on a column.
 """
 
 from __future__ import annotations
@@ -61,7 +63,9 @@ BEACHES = (  # (slope, paddle amplitude [m], the thesis's type)
     ("1:15", 1 / 15, 0.1, "plunging"),
     ("1:8", 1 / 8, 0.05, "surging"),
 )
-SETTINGS = {"quick": {"dp": 0.04, "t_end": 8.0}, "full": {"dp": 0.01, "t_end": 8.0}}
+# Full mode at dp = 0.005 m (H / dp = 25 on 1:100 and 1:15): at 0.01 m the 1:15 jet was five
+# columns long and read spilling (J = 0.39 H); at 0.005 m it plunges (J = 0.67 H).
+SETTINGS = {"quick": {"dp": 0.04, "t_end": 8.0}, "full": {"dp": 0.005, "t_end": 8.0}}
 SOLVER = {"artificial_viscosity": 0.05}
 PADDLE_ZONE, WALL_ZONE = 0.5, 0.5  # [m] left out of the breaking measures
 

@@ -3,12 +3,13 @@
     python experiments/validation/intermediate/beach_at_dp.py SLOPE DP OUT.json [--runs DIR]
 
 SLOPE is one of the validation's beaches ("1:100", "1:15", "1:8"); the full mode of
-``sphjax validate`` runs them at dp = 0.01 m. This script runs the same case (depth 0.2 m,
-T = 1.5 s, 8 s, snapshots every T/30) at DP [m], applies the same breaking measures and
-classification (``sphjax._validation._beach``: overturn length J, crest speed ratio B, onset)
-and prints one JSON line, also written to OUT.json. It is a study, not a check: the
-validation's own resolution stays dp = 0.01 m. ``--runs DIR`` keeps the run (records and
-snapshots) in DIR and reuses it when the configuration is the same.
+``sphjax validate`` runs them at the dp of ``_beach.SETTINGS`` (0.005 m; it was 0.01 m
+before this study showed that the 1:15 jet is not resolved there). This script runs the same
+case (depth 0.2 m, T = 1.5 s, 8 s, snapshots every T/30) at DP [m], applies the same breaking
+measures and classification (``sphjax._validation._beach``: overturn length J, crest speed
+ratio B, onset) and prints one JSON line, also written to OUT.json. It is a study, not a
+check. ``--runs DIR`` keeps the run (records and snapshots) in DIR and reuses it when the
+configuration is the same.
 """
 
 from __future__ import annotations
