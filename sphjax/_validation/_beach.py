@@ -249,7 +249,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         measures, overturn, ratio = seen["measures"], seen["overturn"], seen["crest_ratio"]
         seaward, flat, onset = seen["seaward"], seen["flat"], seen["onset"]
         observed = seen["observed"]
-        outcomes.append((label, pred, observed, flat, onset, seen["seaward_count"]))
+        outcomes.append((label, pred, seen))
         tag = label.replace(":", "_")
         report.check(
             f"slope_{tag}_completed",
@@ -334,14 +334,14 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
 
 def _explanations(outcomes, dp: float) -> list[str]:
     """Notes that explain, from the measured numbers, where the observed type departs from
-    Grilli's prediction."""
+    Grilli's prediction; outcomes: (label, predicted_types, observe_breaking) per slope."""
     notes = []
-    early = [(label, pred, flat, onset) for label, pred, _, flat, onset, _ in outcomes if flat >= 1]
+    early = [(label, pred, seen) for label, pred, seen in outcomes if seen["flat"] >= 1]
     if early:
         listed = ", ".join(
-            f"{label} (B = {flat:.2f} over the flat bed; first breaking at x = {onset['x']:.2f} m, "
-            f"h = {onset['depth']:.3f} m)"
-            for label, _, flat, onset in early
+            f"{label} (B = {seen['flat']:.2f} over the flat bed; first breaking at "
+            f"x = {seen['onset']['x']:.2f} m, h = {seen['onset']['depth']:.3f} m)"
+            for label, _, seen in early
         )
         notes.append(
             f"Waves break before they reach the slope at {listed}. Grilli's S0 (from solitary "
@@ -351,7 +351,8 @@ def _explanations(outcomes, dp: float) -> list[str]:
             f"{early[0][1]['relative_height']:.2f} from Biesel at these strokes) more than "
             "the slope."
         )
-    for label, pred, observed, _, _, count in outcomes:
+    for label, pred, seen in outcomes:
+        observed, count = seen["observed"], seen["seaward_count"]
         if observed != pred["grilli"]:
             notes.append(
                 f"Slope {label}: observed {observed}, Grilli predicts {pred['grilli']} "
