@@ -2,6 +2,7 @@
 
     python benchmarks/gradient_cost.py [--json OUT.json] [--n 20000] [--steps 1000,4000,16000]
                                        [--modes forward,reverse,jvp] [--output-dt 0.02]
+                                       [--adjoint pair_symmetric|autodiff]
                                        [--segment-outputs K] [--repeats 2] [--quick]
                                        [--compile-only-steps 16000]
 
@@ -23,9 +24,15 @@ The loss is the differentiable first-harmonic wave height at the gauge (x = 2 m)
 of short runs hold no steady waves: the value is meaningless, the cost is not),
 ``loss = (H - 0.05 m)^2 / 2`` as a function of the stroke. Three measurements per step count:
 
-  forward   ``jax.jit(loss)``                                  (a)
-  reverse   ``jax.jit(jax.value_and_grad(loss))``              (b)
-  jvp       ``jax.jit(lambda s: jax.jvp(loss, (s,), (1,)))``   (c)
+  forward           ``jax.jit(loss)``                                  (a)
+  reverse           ``jax.jit(jax.value_and_grad(loss))``              (b)
+  reverse_autodiff  the same, with ``adjoint="autodiff"``              (b')
+  jvp               ``jax.jit(lambda s: jax.jvp(loss, (s,), (1,)))``   (c)
+
+``reverse`` differentiates the rates with ``--adjoint`` (default "pair_symmetric", the
+scatter-free rule of ``sphjax._adjoint`` that ``calibrate`` uses in reverse mode);
+``reverse_autodiff`` with JAX's own rules (``make_rollout``'s default): add it to ``--modes``
+for a same-run comparison of the two. Forward and jvp always use JAX's rules.
 
 Each measurement runs in a fresh Python subprocess: it builds the case and the rollout, reads
 the baseline peak RSS (``ru_maxrss`` after JAX import + set-up), compiles ahead of time
@@ -132,7 +139,9 @@ def _worker(spec: dict) -> dict:
     case, spo_probe = rollout_case(
         spec["n_target"], spec["steps"], spec["output_dt"], spec["dtype"]
     )
-    rollout = sphjax.make_rollout(case, segment_outputs=spec["segment_outputs"])
+    mode = spec["mode"]
+    adjoint = spec["adjoint"] if mode == "reverse" else "autodiff"
+    rollout = sphjax.make_rollout(case, segment_outputs=spec["segment_outputs"], adjoint=adjoint)
     setup = rollout.setup
     assert setup.steps_per_output == spo_probe
     height = make_height_fn(rollout, GAUGE_X)
@@ -143,10 +152,9 @@ def _worker(spec: dict) -> dict:
         h, health = height(rollout.params._replace(stroke=stroke), weights)
         return 0.5 * (h - TARGET_HEIGHT) ** 2, health
 
-    mode = spec["mode"]
     if mode == "forward":
         fn = jax.jit(loss)
-    elif mode == "reverse":
+    elif mode in ("reverse", "reverse_autodiff"):
         fn = jax.jit(jax.value_and_grad(loss, has_aux=True))
     elif mode == "jvp":
         fn = jax.jit(lambda s: jax.jvp(loss, (s,), (jnp.ones_like(s),), has_aux=True))
@@ -218,7 +226,7 @@ def _worker(spec: dict) -> dict:
         times.append(time.perf_counter() - t0)
     if mode == "forward":
         (value, health), deriv = out, None
-    elif mode == "reverse":
+    elif mode in ("reverse", "reverse_autodiff"):
         (value, health), deriv = out
     else:
         value, deriv, health = out
@@ -235,6 +243,7 @@ def _worker(spec: dict) -> dict:
 
     return {
         "mode": mode,
+        "adjoint": adjoint,
         "n_target": spec["n_target"],
         "n_particles": setup.layout.n_particles,
         "n_fluid": setup.layout.n_fluid,
@@ -377,7 +386,7 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
     mems = [
         v["peak_memory_bytes"]
         for k, v in longest.items()
-        if k in ("forward", "reverse", "jvp") and "peak_memory_bytes" in v
+        if k in ("forward", "reverse", "reverse_autodiff", "jvp") and "peak_memory_bytes" in v
     ]
     applicable = n_target >= 18000 and longest.get("steps_requested", 0) >= 16000
     targets = {
@@ -430,7 +439,7 @@ def print_table(rows: list[dict]) -> None:
             f"seg={cp.get('segment_outputs')} x spo={cp.get('steps_per_output')} "
             f"({cp.get('n_segments')} segs, ~{cp.get('stored_carries_estimate')} carries)"
         )
-        for mode in ("forward", "reverse", "jvp"):
+        for mode in ("forward", "reverse", "reverse_autodiff", "jvp"):
             if mode not in row:
                 continue
             m = row[mode]
@@ -458,6 +467,12 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", default="1000,4000,16000")
     ap.add_argument("--modes", default="forward,reverse,jvp")
     ap.add_argument("--dtype", default="float32")
+    ap.add_argument(
+        "--adjoint",
+        default="pair_symmetric",
+        choices=["pair_symmetric", "autodiff"],
+        help="how mode 'reverse' differentiates the rates (make_rollout's adjoint)",
+    )
     ap.add_argument("--output-dt", type=float, default=0.02, help="record interval [s]")
     ap.add_argument(
         "--segment-outputs",
@@ -502,6 +517,7 @@ def main(argv=None) -> int:
             "dtype": args.dtype,
             "output_dt": args.output_dt,
             "segment_outputs": args.segment_outputs,
+            "adjoint": args.adjoint,
             "repeats": 0 if compile_only else args.repeats,
             "compile_only": compile_only,
         }
@@ -553,6 +569,7 @@ def main(argv=None) -> int:
             "n_target": args.n,
             "steps": steps_list,
             "modes": modes,
+            "adjoint": args.adjoint,
             "dtype": args.dtype,
             "output_dt_s": args.output_dt,
             "segment_outputs": args.segment_outputs or "make_rollout default (~sqrt(n_outputs))",

@@ -138,7 +138,9 @@ def calibrate(
     each member is calibrated at its own period in one vmapped program.
     stroke0: starting stroke [m] (default: Biesel's for the target); rtol: stop when every
     |H - H*| / H* < rtol; mode: "forward" (jax.jvp: no stored history, best for one parameter)
-    or "reverse" (jax.value_and_grad through the checkpointed scan); optimizer: an optax
+    or "reverse" (jax.value_and_grad through the checkpointed scan, with the pair-symmetric
+    rule for the rates, ``make_rollout(adjoint="pair_symmetric")``, unless particle shifting is
+    on); optimizer: an optax
     transformation over log-stroke (default ``optax.sgd(1.0)``); max_stroke: upper limit [m]
     (default: 3x the largest starting stroke, and at most the tank length); window: measurement
     window (t0, t1) [s] (default: each member's steady window).
@@ -176,8 +178,13 @@ def calibrate(
     # every member's list at every step (a two-target reverse-mode calibration of the test
     # suite's tiny flume took 130 s that way, 65 s with the shared decision, on 2 CPU cores).
     batch_axis = None if targets.size == 1 else MEMBER_AXIS
+    fast_reverse = mode == "reverse" and case.solver.shifting == 0.0
     rollout = make_rollout(
-        case, max_stroke=max_stroke, min_period=float(periods.min()), batch_axis=batch_axis
+        case,
+        max_stroke=max_stroke,
+        min_period=float(periods.min()),
+        batch_axis=batch_axis,
+        adjoint="pair_symmetric" if fast_reverse else "autodiff",
     )
     windows = [window or measurement_window(case, gauge_x, t) for t in periods]
     weights = jnp.asarray(np.stack([window_weights(rollout.times, w) for w in windows]))

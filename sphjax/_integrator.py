@@ -13,7 +13,9 @@ from functools import partial
 
 import jax
 import jax.numpy as jnp
+from jax.ad_checkpoint import checkpoint_name
 
+from ._adjoint import RATES_NAME
 from ._boundary import adami_wall_density
 from ._geometry import FLUID, PADDLE, Layout
 from ._physics import (
@@ -96,7 +98,9 @@ class _Flume:
         dt,
         keep_previous=False,
         max_escaped_fraction: float = 0.01,
+        rates_fn=compute_rates,
     ):
+        self.rates_fn = rates_fn
         self.const, self.search, self.dtype, self.max_dev = const, search, dtype, max_dev
         # Fluid particles allowed to leave the domain before the run counts as failed.
         self.max_escaped = int(max_escaped_fraction * layout.n_fluid)
@@ -141,12 +145,14 @@ class _Flume:
                 position, density, nbrs.idx, active, self.is_fluid, wall_acc.astype(self.dtype),
                 self.n_fluid, self.const,
             )  # fmt: skip
-        acc, drho, drift = compute_rates(
+        acc, drho, drift = self.rates_fn(
             position, velocity, density, nbrs.idx, active, self.mass, self.is_fluid,
             self.const, self.rho_h,
         )  # fmt: skip
         if self.const.boundary == "adami":  # set at each evaluation, not integrated
             drho = jnp.where(self.is_fluid_j, drho, 0.0)
+        # Named so that a rematerialised step can keep them (``_rollout.SAVED_IN_STEP``).
+        acc, drho, drift = checkpoint_name((acc, drho, drift), RATES_NAME)
         return acc, drho, drift, density
 
     def park_escaped(self, pos, vel, rho, active):
@@ -237,6 +243,7 @@ def symplectic(
     max_density_deviation: float = 0.3,
     dtype=jnp.float32,
     max_escaped_fraction: float = 0.01,
+    rates_fn=compute_rates,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the symplectic step of SPHysics/DualSPHysics.
 
@@ -244,11 +251,12 @@ def symplectic(
     step_fn(state, nbrs, params) -> (state, nbrs): one step of ``dt`` [s]; two rate
     evaluations (at n + 1/2, and at n + 1 for the next predictor), second order.
     refresh_fn(state, nbrs, params) -> state with its cached rates recomputed (after
-    re-allocation).
+    re-allocation). rates_fn: ``compute_rates`` or a function with its signature and values
+    (``sphjax._adjoint.pair_symmetric_rates``: another reverse-mode rule).
     """
     f = _Flume(
         layout, const, search, max_density_deviation, dtype, dt,
-        max_escaped_fraction=max_escaped_fraction,
+        max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn,
     )  # fmt: skip
     dt = f.dt
 
@@ -283,6 +291,7 @@ def verlet(
     dtype=jnp.float32,
     max_escaped_fraction: float = 0.01,
     euler_every: int = 40,
+    rates_fn=compute_rates,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the Verlet scheme of DualSPHysics.
 
@@ -294,10 +303,11 @@ def verlet(
     with the rates F, D, drift at level n, and every ``euler_every`` steps (and the first) an
     Euler step v(n+1) = v(n) + dt F(n), rho(n+1) = rho(n) + dt D(n) that keeps the even and
     odd steps from drifting apart (Monaghan 1994; DualSPHysics' ``VerletSteps`` = 40).
+    rates_fn: as for :func:`symplectic`.
     """
     f = _Flume(
         layout, const, search, max_density_deviation, dtype, dt, keep_previous=True,
-        max_escaped_fraction=max_escaped_fraction,
+        max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn,
     )  # fmt: skip
     dt = f.dt
 

@@ -6,10 +6,15 @@ changing parameters never recompiles. Only the observations are kept, not the pa
 
 Memory: the scan over records is split into segments of ``segment_outputs`` records; each
 segment and each time step is rematerialised (``jax.checkpoint``) in the backward pass, so
-reverse mode stores one carry per segment, one per step of the segment being differentiated,
-and the residuals of a single step: roughly (n_records / segment_outputs + segment_outputs *
+reverse mode stores one carry per segment, one per step of the segment being differentiated
+(with the rates the step evaluated, so that its recomputation skips the pair sums), and the
+residuals of a single step: roughly (n_records / segment_outputs + segment_outputs *
 steps_per_output) carries instead of every step's residuals. Forward mode (``jax.jvp``) stores
 no history at all.
+
+``adjoint`` chooses how reverse mode differentiates the SPH rates: "autodiff" (JAX's own
+rules; forward and reverse mode) or "pair_symmetric" (``sphjax._adjoint``: the same
+derivatives, reverse mode about 1.5x faster, but no forward mode).
 
 Neighbour capacity is fixed for the whole rollout (a differentiated program cannot re-allocate):
 ``health['overflow']`` reports an overflow, and ``check_health`` turns it into a clear error.
@@ -19,16 +24,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from functools import partial
 from typing import Any
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ._adjoint import RATES_NAME
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
 from ._simulate import Setup, prepare
 from ._wavemaker import WavemakerParams
+
+SAVED_IN_STEP = jax.checkpoint_policies.save_only_these_names(RATES_NAME)
 
 
 class NeighborOverflowError(RuntimeError):
@@ -42,7 +51,8 @@ class Rollout:
     setup: the static ``Setup``; times: record times (n_records,) [s]; params: the case's own
     parameters; fn: the pure function (call the object itself); segment_outputs: records per
     checkpointed segment; neighbor_capacity: the fixed neighbours per particle; batch_axis: the
-    vmap axis name its members share neighbour rebuilds over (None: called on one set).
+    vmap axis name its members share neighbour rebuilds over (None: called on one set);
+    adjoint: how reverse mode differentiates the rates ("autodiff" or "pair_symmetric").
     """
 
     setup: Setup
@@ -52,10 +62,19 @@ class Rollout:
     segment_outputs: int
     neighbor_capacity: int
     batch_axis: str | None = None
+    adjoint: str = "autodiff"
 
     def __call__(self, params: WavemakerParams):
         try:
             return self.fn(params)
+        except TypeError as err:
+            if self.adjoint != "pair_symmetric" or "custom_vjp" not in str(err):
+                raise
+            raise TypeError(
+                "this rollout was built with adjoint = 'pair_symmetric', which has a reverse-"
+                "mode rule only: jax.jvp (forward mode) cannot go through it. Build the "
+                "rollout with adjoint = 'autodiff' (the default) for forward mode"
+            ) from err
         except NameError as err:
             if self.batch_axis is None or self.batch_axis not in str(err):
                 raise
@@ -96,6 +115,7 @@ def make_rollout(
     segment_outputs: int | None = None,
     checkpoint: bool = True,
     batch_axis: str | None = None,
+    adjoint: str = "autodiff",
 ) -> Rollout:
     """Build the differentiable rollout of ``case``.
 
@@ -108,12 +128,17 @@ def make_rollout(
     parameter sets at once): the members then share each neighbour-rebuild decision, instead of
     every member rebuilding its list at every step (what a per-member conditional becomes under
     ``vmap``). Such a rollout can only be called inside a ``vmap`` with that axis name.
+    adjoint: "autodiff" (JAX's rules for the rates: forward and reverse mode) or
+    "pair_symmetric" (a reverse-mode rule that needs no scatter-add, ``sphjax._adjoint``:
+    reverse mode only, about 1.5x faster; not with ``solver.shifting``).
     """
     if batch_axis is not None and not isinstance(batch_axis, str):
         raise TypeError(f"batch_axis = {batch_axis!r}: must be an axis name (str) or None")
     stroke0 = case.wavemaker.resolved_stroke(case.tank.depth)
     max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
-    setup = prepare(case, max_stroke=max_stroke, min_period=min_period, batch_axis=batch_axis)
+    setup = prepare(
+        case, max_stroke=max_stroke, min_period=min_period, batch_axis=batch_axis, adjoint=adjoint
+    )
     n_out = setup.n_outputs
     # Reverse mode keeps ~ n_out / seg + seg * steps_per_output carries: balance the two.
     seg = segment_outputs or _divisor_near(n_out, math.sqrt(n_out / setup.steps_per_output))
@@ -126,12 +151,15 @@ def make_rollout(
     nbrs0 = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
     step_fn, observe, dt, spo = setup.step_fn, setup.observe, setup.dt, setup.steps_per_output
     remat = jax.checkpoint if checkpoint else (lambda f: f)
+    # A rematerialised step keeps the rates it evaluated: its recomputation in the backward
+    # pass then skips the pair sums, the bulk of a step.
+    remat_step = partial(jax.checkpoint, policy=SAVED_IN_STEP) if checkpoint else remat
 
     def rollout(params: WavemakerParams):
         state = setup.init_fn(nbrs0, params)
         obs0 = observe(state, params, jnp.zeros((), setup.dtype))
 
-        @remat
+        @remat_step
         def one_step(carry, params):
             return step_fn(carry[0], carry[1], params)
 
@@ -161,7 +189,9 @@ def make_rollout(
         return obs, health
 
     times = np.arange(n_out + 1) * spo * dt
-    return Rollout(setup, times, setup.params, jax.jit(rollout), seg, capacity(nbrs0), batch_axis)
+    return Rollout(
+        setup, times, setup.params, jax.jit(rollout), seg, capacity(nbrs0), batch_axis, adjoint
+    )
 
 
 def check_health(rollout: Rollout, health) -> None:

@@ -17,6 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ._adjoint import rates_function
 from ._driver import ChunkLoop, run_chunks
 from ._geometry import Layout, build_layout
 from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
@@ -78,6 +79,7 @@ def prepare(
     max_stroke: float | None = None,
     min_period: float | None = None,
     batch_axis: str | None = None,
+    adjoint: str = "autodiff",
 ) -> Setup:
     """Resolve ``case`` into a ``Setup``.
 
@@ -87,9 +89,12 @@ def prepare(
     batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
     (sweeps, vmapped rollouts, multi-target calibration): the neighbour rebuild is then decided
     once per batch (``_neighbors``).
+    adjoint: how reverse mode differentiates the rates, "autodiff" or "pair_symmetric"
+    (``sphjax._adjoint``; the latter cannot be used in forward mode).
     """
     dtype = resolve_dtype(case.solver.dtype)
     const = constants_from_case(case)
+    rates_fn = rates_function(adjoint, const)
     params = default_params(case, dtype)
     stroke = float(params.stroke) if max_stroke is None else max_stroke
     period = float(params.period) if min_period is None else min_period
@@ -124,6 +129,7 @@ def prepare(
         case.solver.max_density_deviation,
         dtype,
         max_escaped_fraction=case.solver.max_escaped_fraction,
+        rates_fn=rates_fn,
     )
     observe = make_observer(
         layout, const, case.gauges.x, case.probes.points or np.zeros((0, 2)), dtype
