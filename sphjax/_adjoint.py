@@ -19,8 +19,14 @@ the rule are the rates' inputs.
 ``G`` is written out for each term of ``sphjax._physics._pair_rates`` (continuity, density
 diffusion with its hydrostatic correction, pressure, artificial and laminar viscosity, XSPH);
 particle shifting is not pair-separable (a nonlinear function of per-particle sums), so a
-case with shifting keeps JAX's own rule. ``tests/test_adjoint.py`` checks the rule against
-JAX's in float64.
+case with shifting needs JAX's own rule (``rates_function`` says so; ``calibrate`` picks it).
+``tests/test_adjoint.py`` checks the rule against JAX's in float64. The symmetry it relies on
+holds for every list that did not overflow, and an overflow is an error of its own.
+
+Cost at 21k particles on 2 CPU cores: the cotangents of one rate evaluation take about 2.5x
+the evaluation itself, against about 3.7x by JAX's rule; reverse mode through a rollout is about
+1.7x faster (README, Performance). A closed form of dG/da written out by hand was no faster
+than JAX's derivative of ``G``, so the code keeps the latter.
 
 A ``jax.custom_vjp`` rule cannot be used in forward mode (``jax.jvp``): ``make_rollout``
 chooses it only with ``adjoint="pair_symmetric"``.
@@ -55,7 +61,7 @@ RATES_NAME = "sph_rates"
 def rates_function(adjoint: str, const: SPHConstants):
     """The rates function for ``adjoint``: "autodiff" (``compute_rates``, JAX's own rules:
     forward and reverse mode) or "pair_symmetric" (``pair_symmetric_rates``: reverse mode
-    only, about twice as fast). A bad name, or a term the rule does not cover, is an error."""
+    only, and faster). A bad name, or a term the rule does not cover, is an error."""
     if adjoint not in ADJOINTS:
         raise ValueError(f"adjoint = {adjoint!r}: must be one of {', '.join(map(repr, ADJOINTS))}")
     if adjoint == "autodiff":
