@@ -70,6 +70,7 @@ GAUGE_X = 2.0
 TARGET_HEIGHT = 0.05
 REVERSE_MAX_RATIO = 4.0
 MEMORY_MAX_BYTES = 4 * GIB
+MODES = ("forward", "reverse", "reverse_autodiff", "jvp")  # the measurements, in table order
 
 
 def _rss_kib() -> int:
@@ -386,7 +387,7 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
     mems = [
         v["peak_memory_bytes"]
         for k, v in longest.items()
-        if k in ("forward", "reverse", "reverse_autodiff", "jvp") and "peak_memory_bytes" in v
+        if k in MODES and "peak_memory_bytes" in v
     ]
     applicable = n_target >= 18000 and longest.get("steps_requested", 0) >= 16000
     targets = {
@@ -439,7 +440,7 @@ def print_table(rows: list[dict]) -> None:
             f"seg={cp.get('segment_outputs')} x spo={cp.get('steps_per_output')} "
             f"({cp.get('n_segments')} segs, ~{cp.get('stored_carries_estimate')} carries)"
         )
-        for mode in ("forward", "reverse", "reverse_autodiff", "jvp"):
+        for mode in MODES:
             if mode not in row:
                 continue
             m = row[mode]

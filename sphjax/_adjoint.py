@@ -19,7 +19,8 @@ the rule are the rates' inputs.
 ``G`` is written out for each term of ``sphjax._physics._pair_rates`` (continuity, density
 diffusion with its hydrostatic correction, pressure, artificial and laminar viscosity, XSPH);
 particle shifting is not pair-separable (a nonlinear function of per-particle sums), so a
-case with shifting needs JAX's own rule (``rates_function`` says so; ``calibrate`` picks it).
+case with shifting needs JAX's own rule (``rates_function`` says so; ``calibrate`` asks
+``covers`` and picks it).
 ``tests/test_adjoint.py`` checks the rule against JAX's in float64. The symmetry it relies on
 holds for every list that did not overflow, and an overflow is an error of its own.
 
@@ -47,6 +48,7 @@ from ._physics import (
     _table,
     compute_rates,
     pressure,
+    rate_columns,
     resolve_pair_block,
     sound_speed,
 )
@@ -58,6 +60,12 @@ ADJOINTS = ("autodiff", "pair_symmetric")
 RATES_NAME = "sph_rates"
 
 
+def covers(const: SPHConstants) -> bool:
+    """Whether the pair-symmetric rule covers every term ``const`` switches on (all but
+    particle shifting, which is not a sum of pair terms)."""
+    return const.shifting == 0.0
+
+
 def rates_function(adjoint: str, const: SPHConstants):
     """The rates function for ``adjoint``: "autodiff" (``compute_rates``, JAX's own rules:
     forward and reverse mode) or "pair_symmetric" (``pair_symmetric_rates``: reverse mode
@@ -66,7 +74,7 @@ def rates_function(adjoint: str, const: SPHConstants):
         raise ValueError(f"adjoint = {adjoint!r}: must be one of {', '.join(map(repr, ADJOINTS))}")
     if adjoint == "autodiff":
         return compute_rates
-    if const.shifting != 0.0:
+    if not covers(const):
         raise ValueError(
             f"adjoint = 'pair_symmetric' does not cover solver.shifting = {const.shifting} "
             "(particle shifting is not a sum of pair terms); use adjoint = 'autodiff', or "
@@ -148,11 +156,11 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
     ct_acc, ct_rho, ct_drift = cotangents
     moving = (jnp.asarray(is_fluid) & active)[:, None]
     ct_acc = jnp.where(moving, ct_acc, 0.0).astype(position.dtype)
-    fields = {
-        "u": velocity[:, 0],
-        "w": velocity[:, 1],
-        "rho": density,
-        "m": mass,
+    # The forward pass's columns, and the cotangents beside them.
+    fields = rate_columns(position, velocity, density, mass, const, hydro_z)
+    if "rho_h" not in fields:
+        hydro_z = None
+    fields |= {
         "ct_ax": ct_acc[:, 0],
         "ct_az": ct_acc[:, 1],
         "ct_rho": ct_rho.astype(position.dtype),
@@ -160,10 +168,6 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
     if const.xsph > 0.0:
         ct_drift = jnp.where(moving, ct_drift, 0.0).astype(position.dtype)
         fields["ct_dx"], fields["ct_dz"] = ct_drift[:, 0], ct_drift[:, 1]
-    if const.delta > 0.0 and hydro_z is not None:
-        fields["rho_h"] = hydro_z(position[:, 1])
-    else:
-        hydro_z = None
     table, index = _table(position, active, is_fluid, **fields)
 
     def block_cotangents(rows, idx_rows):
@@ -182,4 +186,4 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
 pair_symmetric_rates.defvjp(_fwd, _bwd)
 
 
-__all__ = ["ADJOINTS", "RATES_NAME", "pair_symmetric_rates", "rates_function"]
+__all__ = ["ADJOINTS", "RATES_NAME", "covers", "pair_symmetric_rates", "rates_function"]

@@ -20,8 +20,10 @@ import numpy as np
 import optax
 import xarray as xr
 
+from ._adjoint import covers
 from ._analysis import first_harmonic, steady_window
 from ._neighbors import MEMBER_AXIS
+from ._physics import constants_from_case
 from ._rollout import Rollout, check_health, make_rollout
 from ._theory import piston_stroke
 
@@ -178,7 +180,7 @@ def calibrate(
     # every member's list at every step (a two-target reverse-mode calibration of the test
     # suite's tiny flume took 130 s that way, 65 s with the shared decision, on 2 CPU cores).
     batch_axis = None if targets.size == 1 else MEMBER_AXIS
-    fast_reverse = mode == "reverse" and case.solver.shifting == 0.0
+    fast_reverse = mode == "reverse" and covers(constants_from_case(case))
     rollout = make_rollout(
         case,
         max_stroke=max_stroke,

@@ -158,6 +158,16 @@ def _blocked(body, table, idx, block: int):
     return jax.tree.map(lambda a: a.reshape((n_blocks * block,) + a.shape[2:])[:n], out)
 
 
+def rate_columns(position, velocity, density, mass, const: SPHConstants, hydro_z=None) -> dict:
+    """The per-particle columns the rate pair sums read besides position and flags: u, w [m/s],
+    rho [kg/m^3], m [kg/m] and, with density diffusion and ``hydro_z``, the hydrostatic
+    density rho_h [kg/m^3]."""
+    columns = {"u": velocity[:, 0], "w": velocity[:, 1], "rho": density, "m": mass}
+    if const.delta > 0.0 and hydro_z is not None:
+        columns["rho_h"] = hydro_z(position[:, 1])
+    return columns
+
+
 def compute_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z=None):
     """Rates of change for every particle.
 
@@ -166,15 +176,8 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     Returns (acceleration, density_rate, drift); boundary and inactive particles get zero
     acceleration and drift. The pair sums run in blocks of ``const.pair_block`` particles.
     """
-    fields = {
-        "u": velocity[:, 0],
-        "w": velocity[:, 1],
-        "rho": density,
-        "m": mass,
-    }
-    if const.delta > 0.0 and hydro_z is not None:
-        fields["rho_h"] = hydro_z(position[:, 1])
-    table, index = _table(position, active, is_fluid, **fields)
+    columns = rate_columns(position, velocity, density, mass, const, hydro_z)
+    table, index = _table(position, active, is_fluid, **columns)
     gravity = jnp.array([0.0, -const.gravity], position.dtype)
 
     def block_rates(rows, idx_rows):
@@ -368,6 +371,7 @@ __all__ = [
     "make_hydrostatic_density",
     "pair_acceleration",
     "pressure",
+    "rate_columns",
     "resolve_pair_block",
     "shepard_filter",
     "sound_speed",
