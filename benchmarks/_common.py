@@ -9,12 +9,21 @@ from pathlib import Path
 
 
 def environment(device: bool = True) -> dict:
-    """Versions, CPU count and load average, and (``device``) JAX's default device."""
+    """Versions, CPU count and load average, and (``device``) JAX's default device and the
+    local device count (on a CPU, one device per core: ``sphjax._parallel``)."""
     import jax
 
     import sphjax
 
-    out = {"device": str(jax.devices()[0]), "platform": jax.default_backend()} if device else {}
+    out = (
+        {
+            "device": str(jax.devices()[0]),
+            "platform": jax.default_backend(),
+            "n_local_devices": len(jax.local_devices()),
+        }
+        if device
+        else {}
+    )
     return {
         **out,
         "jax_version": jax.__version__,

@@ -41,8 +41,12 @@ The case (what is matched)
   statistics.
 * dtype float32 in both (x64 off; checked on the state arrays).
 * Steps: the same number of time steps, ``--steps`` per timed call.
-* Device: both run on this machine's default JAX device (the CPU here; JAX-SPH's venv has a
-  CPU-only jaxlib); both use all cores (XLA's default thread pool), never at the same time.
+* Device: both run on this machine's CPU (JAX-SPH's venv has a CPU-only jaxlib), never at
+  the same time. Each code uses the cores its own way: JAX-SPH runs on JAX's single CPU
+  device (XLA's thread pool), sphjax splits its pair sums over one JAX CPU device per core
+  (``solver.row_devices = "auto"``, ``sphjax._parallel``), which is how both run by default.
+  The same run also times sphjax with ``row_devices = 1`` (``sphjax_one_device``, the
+  split's gain ``row_split_speedup``; switch it off with ``--no-one-device``).
 
 What is NOT the same (recorded in the JSON; the comparison is per step, so read it with
 these in mind)
@@ -241,6 +245,7 @@ class SphjaxTimer:
             "device": str(dev),
             "device_kind": dev.device_kind,
             "platform": dev.platform,
+            "row_devices": setup.const.row_devices,
             "dtype": str(state.position.dtype),
             "n_particles": n,
             "n_fluid": int(fluid.sum()),
@@ -424,6 +429,11 @@ def main(argv=None) -> int:
         action="store_true",
         help="skip the second sphjax run with solver.integrator = 'verlet'",
     )
+    p.add_argument(
+        "--no-one-device",
+        action="store_true",
+        help="skip the sphjax run with solver.row_devices = 1 (pair sums on one device)",
+    )
     p.add_argument("--jaxsph-venv", type=Path, default=DEFAULT_VENV)
     args = p.parse_args(argv)
     n_target = args.n_target or (5000 if args.quick else 20000)
@@ -500,6 +510,13 @@ def main(argv=None) -> int:
         verlet_setup = prepare(setup.case.with_overrides({"solver.integrator": "verlet"}))
         assert verlet_setup.layout.n_particles == n
         sj_verlet_timer = SphjaxTimer(verlet_setup, steps, args.warmup_steps)
+    sj_one_timer = None
+    if not args.no_one_device and setup.const.row_devices > 1:
+        log("sphjax (row_devices = 1: pair sums on one device): compiling and warming up ...")
+        from sphjax._simulate import prepare
+
+        one_setup = prepare(setup.case.with_overrides({"solver.row_devices": 1}))
+        sj_one_timer = SphjaxTimer(one_setup, steps, args.warmup_steps)
 
     remotes: dict[str, JaxsphRemote] = {}
     jx = jx_skin = None
@@ -538,6 +555,8 @@ def main(argv=None) -> int:
             timers = {"sphjax": sj_timer.timed, **{k: r.timed for k, r in remotes.items()}}
             if sj_verlet_timer is not None:
                 timers["sphjax_verlet"] = sj_verlet_timer.timed
+            if sj_one_timer is not None:
+                timers["sphjax_one_device"] = sj_one_timer.timed
             names = list(timers)
             for i in range(args.repeats):  # interleaved rounds, order rotated each round
                 order = names[i % len(names) :] + names[: i % len(names)]
@@ -564,6 +583,11 @@ def main(argv=None) -> int:
     if sv is not None:
         result["sphjax_verlet"] = sv
         result["sphjax_verlet_particle_steps_per_s"] = sv["particle_steps_per_s"]
+    so = sj_one_timer.result() if sj_one_timer is not None else None
+    if so is not None:  # the same step with the pair sums on one device: the split's gain
+        result["sphjax_one_device"] = so
+        result["sphjax_one_device_particle_steps_per_s"] = so["particle_steps_per_s"]
+        result["row_split_speedup"] = sj["particle_steps_per_s"] / so["particle_steps_per_s"]
     if jx is not None:
         if jx["n_particles"] != n:
             raise RuntimeError(f"particle counts differ: {jx['n_particles']} vs {n}")
@@ -614,6 +638,8 @@ def print_table(r: dict) -> None:
     cols = [("sphjax", sj)]
     if r.get("sphjax_verlet"):
         cols.append(("sphjax verlet", r["sphjax_verlet"]))
+    if r.get("sphjax_one_device"):
+        cols.append(("sphjax 1 device", r["sphjax_one_device"]))
     if jx:
         cols.append(("JAX-SPH", jx))
     if jk:
@@ -626,6 +652,7 @@ def print_table(r: dict) -> None:
         ("list entries / particle", lambda d: f"{d['neighbor_list_entries_per_particle']:.1f}"),
         ("dtype", lambda d: d["dtype"]),
         ("device", lambda d: d["device_kind"]),
+        ("devices (pair sums)", lambda d: f"{d.get('row_devices', 1)}"),
         ("jax", lambda d: d["jax_version"]),
         ("steps per call (scanned)", lambda d: f"{d['steps']}"),
         ("rate evaluations / step", lambda d: f"{d['rate_evaluations_per_step']}"),

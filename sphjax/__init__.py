@@ -2,6 +2,10 @@
 
 __version__ = "0.1.0"
 
+from ._parallel import configure_cpu_devices as _configure_cpu_devices
+
+_configure_cpu_devices()  # one CPU device per core, before JAX starts its backends
+
 from ._analysis import (
     first_harmonic,
     mean_paddle_power,

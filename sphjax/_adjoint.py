@@ -170,14 +170,14 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
         fields["ct_dx"], fields["ct_dz"] = ct_drift[:, 0], ct_drift[:, 1]
     table, index = _table(position, active, is_fluid, **fields)
 
-    def block_cotangents(rows, idx_rows):
+    def block_cotangents(table, rows, idx_rows):
         pairs = _Pairs(table, index, rows, idx_rows, const.support)
         own = {k: pairs.own(k) for k in ("x", "z", "u", "w", "rho")}
         grads = jax.grad(_pair_objective)(own, pairs, const, hydro_z)
         return tuple(grads[k][:, 0] for k in ("x", "z", "u", "w", "rho"))
 
     block = resolve_pair_block(const.pair_block, idx.shape[1])
-    gx, gz, gu, gw, grho = _blocked(block_cotangents, table, idx, block)
+    gx, gz, gu, gw, grho = _blocked(block_cotangents, table, idx, block, const.row_devices)
     ct_position = jnp.stack([gx, gz], -1).astype(position.dtype)
     ct_velocity = jnp.stack([gu, gw], -1).astype(velocity.dtype)
     return ct_position, ct_velocity, grho.astype(density.dtype), None, None, None

@@ -454,6 +454,11 @@ class Solver(_Section):
             pair slots per block, so that a block's neighbour data stays in cache: 256 at the
             default h = 1.6 dp; 0 on a GPU), 0 (all particles at once) or a block size >= 1.
             Results do not depend on it beyond round-off.
+        row_devices: local JAX devices the pair sums of one run are split over, by particle
+            rows [-]: "auto" (every local device on a CPU, where sphjax declares one CPU
+            device per core, see ``sphjax._parallel``; 1 on a GPU) or a count from 1 to the
+            local device count. Sweeps that shard their members over several devices use 1.
+            Results do not depend on it beyond round-off.
         rho0: reference density [kg/m^3], > 0.
         gravity: gravitational acceleration [m/s^2], > 0.
         gamma: exponent of the Tait equation of state [-], >= 1.
@@ -482,6 +487,7 @@ class Solver(_Section):
     neighbor_skin: float = _field("float", 0.3, _interval(0.0, 2.0))
     neighbor_capacity: float = _field("float", 1.25, _POSITIVE)
     pair_block: int | str = _field("int_or_auto", "auto", _auto_or(_interval(0)))
+    row_devices: int | str = _field("int_or_auto", "auto", _auto_or(_interval(1)))
     rho0: float = _field("float", 1000.0, _POSITIVE, "kg/m^3")
     gravity: float = _field("float", GRAVITY, _POSITIVE, "m/s^2")
     gamma: float = _field("float", 7.0, _interval(1.0))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from functools import partial
 
 import jax
 import jax.numpy as jnp
@@ -26,7 +27,9 @@ class SPHConstants:
     Shepard filter interval [steps] (0 = off); boundary: wall boundary condition,
     "dynamic" or "adami" (``sphjax._boundary``); pair_block:
     particles per block of the pair sums (0 = all at once, ``AUTO_BLOCK`` = chosen from the
-    neighbour-list capacity, see ``resolve_pair_block``).
+    neighbour-list capacity, see ``resolve_pair_block``); row_devices: local devices the
+    rows of the pair sums are split over (``sphjax._parallel``; 1 = no split; "auto" is
+    resolved by ``sphjax._simulate.prepare``, which knows the particle count).
     """
 
     kernel: Kernel
@@ -43,6 +46,7 @@ class SPHConstants:
     pair_block: int = 0
     shifting: float = 0.0
     boundary: str = "dynamic"
+    row_devices: int = 1
 
     @property
     def b(self) -> float:
@@ -131,31 +135,51 @@ def _table(position, active, is_fluid, **fields):
     return jnp.stack(list(cols.values()), axis=1), {name: i for i, name in enumerate(cols)}
 
 
-def _blocked(body, table, idx, block: int):
-    """``body(rows, idx_rows)`` over blocks of ``block`` particles (``lax.map``; 0: one block).
+def _blocked(body, table, idx, block: int, devices: int = 1):
+    """``body(table, rows, idx_rows)`` over blocks of ``block`` particles (``lax.map``; 0: one
+    block), with the rows split over ``devices`` local devices (``sphjax._parallel``; 1: no
+    split). ``body`` reads every particle's columns from its ``table`` argument.
 
     On a CPU a block's gathered neighbour data, (block, K, F), stays in cache, where the whole
     (N, K, F) array would not: 1.25x faster at 20k particles and 2x at 85k on 2 cores. The
-    last block is padded with copies of particle 0 that have no neighbours; their results are
-    dropped.
+    rows are padded to whole blocks (and devices) with copies of particle 0 that have no
+    neighbours; their results are dropped.
     """
     n = table.shape[0]
-    if block <= 0 or block >= n:
-        return body(table, idx)
+    if not isinstance(table, jax.core.Tracer):
+        devices = 1  # an eager call (outside jit) would compile a new split program each time
+    per_device = -(-n // max(1, devices))
+    if 0 < block < per_device:
+        per_device = -(-per_device // block) * block
+    else:
+        block = 0
+    if devices <= 1 and block == 0:
+        return body(table, table, idx)
+    total = per_device * max(1, devices)
+    rows = jnp.concatenate([table, jnp.broadcast_to(table[:1], (total - n, table.shape[1]))])
+    idx = jnp.concatenate([idx, jnp.full((total - n, idx.shape[1]), n, idx.dtype)])
+    local = partial(_map_blocks, body, block=block) if block else body
+    if devices > 1:
+        from ._parallel import row_sharded
+
+        local = row_sharded(local, devices)
+    out = local(table, rows, idx)
+    return jax.tree.map(lambda a: a[:n], out)
+
+
+def _map_blocks(body, table, rows, idx, block: int):
+    """``body(table, rows, idx)`` over consecutive blocks of ``block`` rows (the row count is
+    a multiple of ``block``)."""
     # Under reverse mode, each block's pair terms are recomputed in the backward pass rather
     # than stored for all blocks: the recomputation stays in cache, where the stored (N, K)
     # residuals of every pair term would stream through memory (the gradient of the rates
     # measured 1.5x faster at 6.9k particles on 2 cores; values are unchanged).
-    body = jax.checkpoint(body)
-    n_blocks = -(-n // block)
-    pad = n_blocks * block - n
-    rows = jnp.concatenate([table, jnp.broadcast_to(table[:1], (pad, table.shape[1]))])
-    idx = jnp.concatenate([idx, jnp.full((pad, idx.shape[1]), n, idx.dtype)])
+    n_blocks = rows.shape[0] // block
     out = jax.lax.map(
-        lambda blk: body(*blk),
+        lambda blk: jax.checkpoint(body)(table, *blk),
         (rows.reshape(n_blocks, block, -1), idx.reshape(n_blocks, block, -1)),
     )
-    return jax.tree.map(lambda a: a.reshape((n_blocks * block,) + a.shape[2:])[:n], out)
+    return jax.tree.map(lambda a: a.reshape((n_blocks * block,) + a.shape[2:]), out)
 
 
 def rate_columns(position, velocity, density, mass, const: SPHConstants, hydro_z=None) -> dict:
@@ -178,13 +202,14 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     """
     columns = rate_columns(position, velocity, density, mass, const, hydro_z)
     table, index = _table(position, active, is_fluid, **columns)
-    gravity = jnp.array([0.0, -const.gravity], position.dtype)
 
-    def block_rates(rows, idx_rows):
+    def block_rates(table, rows, idx_rows):
+        gravity = jnp.array([0.0, -const.gravity], table.dtype)
         pairs = _Pairs(table, index, rows, idx_rows, const.support)
         return _pair_rates(pairs, const, gravity, with_hydro=hydro_z is not None)
 
-    return _blocked(block_rates, table, idx, resolve_pair_block(const.pair_block, idx.shape[1]))
+    block = resolve_pair_block(const.pair_block, idx.shape[1])
+    return _blocked(block_rates, table, idx, block, const.row_devices)
 
 
 def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity, with_hydro: bool):
@@ -288,13 +313,13 @@ def shepard_filter(position, density, idx, active, mass, is_fluid, const):
     """
     table, index = _table(position, active, is_fluid, m=mass, vol=mass / density)
 
-    def block_sums(rows, idx_rows):
+    def block_sums(table, rows, idx_rows):
         pairs = _Pairs(table, index, rows, idx_rows, const.support)
         w = jnp.where(pairs.valid, const.kernel.w(pairs.r, const.h), 0.0)
         return jnp.sum(pairs.col("m") * w, axis=1), jnp.sum(pairs.col("vol") * w, axis=1)
 
     block = resolve_pair_block(const.pair_block, idx.shape[1])
-    num, den = _blocked(block_sums, table, idx, block)
+    num, den = _blocked(block_sums, table, idx, block, const.row_devices)
     w0 = const.kernel.w(jnp.zeros((), position.dtype), const.h)
     filtered = (num + mass * w0) / (den + mass / density * w0)
     return jnp.where(jnp.asarray(is_fluid) & active, filtered, density)
@@ -313,6 +338,7 @@ def make_hydrostatic_density(const: SPHConstants):
 def constants_from_case(case) -> SPHConstants:
     """SPH constants resolved from a case's [solver] and [tank] sections."""
     from ._kernels import get_kernel
+    from ._parallel import resolve_row_devices
 
     s = case.solver
     return SPHConstants(
@@ -330,6 +356,7 @@ def constants_from_case(case) -> SPHConstants:
         shifting=s.shifting,
         boundary=s.boundary,
         pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
+        row_devices=1 if s.row_devices == "auto" else resolve_row_devices(s.row_devices, 0),
     )
 
 

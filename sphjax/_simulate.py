@@ -23,6 +23,7 @@ from ._geometry import Layout, build_layout
 from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
 from ._observe import make_observer
+from ._parallel import resolve_row_devices
 from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
 from ._wavemaker import WavemakerParams
 
@@ -113,6 +114,8 @@ def prepare(
         gamma=const.gamma,
         cutoff=const.support + skin,
     )
+    row_devices = resolve_row_devices(case.solver.row_devices, layout.n_particles)
+    const = dataclasses.replace(const, row_devices=row_devices)
     search = make_neighbor_search(
         layout.box_lo,
         layout.box_size,
@@ -310,6 +313,7 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         "particle_steps_per_s": n * n_steps / max(stepping_s, 1e-9),
         "neighbor_capacity": capacity(nbrs),
         "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
+        "row_devices": setup.const.row_devices,
         "neighbor_reallocations": n_realloc,
         "n_escaped": escaped,
     }

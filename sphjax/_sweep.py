@@ -199,12 +199,15 @@ def _run_batch(
     Returns {"times", "records" {name: (B, T, ...)}, "facts"}; a blow-up ends the run early
     (records up to the failure, ``facts['status'] = 'failed'`` and the reason).
     """
+    devices = list(jax.local_devices() if devices is None else devices)
+    n_dev = len(devices)
+    if n_dev > 1 and case.solver.row_devices != 1:
+        # The members are sharded over the devices: each member's pair sums stay on its own.
+        case = case.with_overrides({"solver.row_devices": 1})
     prog = _program(case, max_stroke, min_period)
     setup = prog.setup
     dtype, search, spo = setup.dtype, setup.search, setup.steps_per_output
     n_members = len(periods)
-    devices = list(jax.local_devices() if devices is None else devices)
-    n_dev = len(devices)
     n_batch = math.ceil(n_members / n_dev) * n_dev
     pad = n_batch - n_members
     params = _batch_params(
@@ -308,6 +311,7 @@ def _run_batch(
         "particle_steps_per_s": n * n_members * n_steps / max(wall - (compile_s or 0.0), 1e-9),
         "neighbor_capacity": capacity(nbrs),
         "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
+        "row_devices": setup.const.row_devices,
         "neighbor_reallocations": n_realloc,
         "n_devices": n_dev,
         "n_escaped": int(np.sum(~np.asarray(state.active)[:n_members])),
