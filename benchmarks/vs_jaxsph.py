@@ -588,6 +588,9 @@ def main(argv=None) -> int:
         result["sphjax_one_device"] = so
         result["sphjax_one_device_particle_steps_per_s"] = so["particle_steps_per_s"]
         result["row_split_speedup"] = sj["particle_steps_per_s"] / so["particle_steps_per_s"]
+        result["row_split_speedup_median"] = (
+            sj["particle_steps_per_s_median"] / so["particle_steps_per_s_median"]
+        )
     if jx is not None:
         if jx["n_particles"] != n:
             raise RuntimeError(f"particle counts differ: {jx['n_particles']} vs {n}")
@@ -687,6 +690,11 @@ def print_table(r: dict) -> None:
             print(
                 f"ratio sphjax (integrator verlet, one rate evaluation per step like JAX-SPH) "
                 f"/ JAX-SPH: {r['ratio_verlet']:.3f} (median-based {r['ratio_verlet_median']:.3f})"
+            )
+        if "row_split_speedup" in r:
+            print(
+                f"sphjax split over {r['sphjax']['row_devices']} devices / on 1 device: "
+                f"{r['row_split_speedup']:.3f} (median-based {r['row_split_speedup_median']:.3f})"
             )
         if "ratio_skin_matched" in r:
             print(f"ratio vs JAX-SPH with sphjax's skin: {r['ratio_skin_matched']:.3f}")
