@@ -456,8 +456,9 @@ class Solver(_Section):
             Results do not depend on it beyond round-off.
         row_devices: local JAX devices the pair sums of one run are split over, by particle
             rows [-]: "auto" (every local device on a CPU, where sphjax declares one CPU
-            device per core, see ``sphjax._parallel``; 1 on a GPU) or a count from 1 to the
-            local device count. Sweeps that shard their members over several devices use 1.
+            device per core, for runs of at least 2,000 particles; else 1, and 1 on a GPU;
+            see ``sphjax._parallel``) or a count from 1 to the local device count. Sweeps
+            that shard their members over several devices use 1.
             Results do not depend on it beyond round-off.
         rho0: reference density [kg/m^3], > 0.
         gravity: gravitational acceleration [m/s^2], > 0.

@@ -199,10 +199,12 @@ def _run_batch(
     Returns {"times", "records" {name: (B, T, ...)}, "facts"}; a blow-up ends the run early
     (records up to the failure, ``facts['status'] = 'failed'`` and the reason).
     """
+    chosen = devices is not None
     devices = list(jax.local_devices() if devices is None else devices)
     n_dev = len(devices)
-    if n_dev > 1 and case.solver.row_devices != 1:
-        # The members are sharded over the devices: each member's pair sums stay on its own.
+    if (chosen or n_dev > 1) and case.solver.row_devices != 1:
+        # The members are sharded over the devices (or placed on the one chosen): each
+        # member's pair sums stay on its own device.
         case = case.with_overrides({"solver.row_devices": 1})
     prog = _program(case, max_stroke, min_period)
     setup = prog.setup

@@ -109,10 +109,16 @@ def test_split_rates_equal_unsplit(pair_block):
     out = {}
     for devices in (1, 2):
         const = dataclasses.replace(setup.const, row_devices=devices)
-        rates = compute_rates(pos, vel, rho, nbrs.idx, active, mass, fluid, const, hydro)
-        shep = shepard_filter(pos, rho, nbrs.idx, active, mass, fluid, const)
-        cots = _bwd(fluid, const, hydro, (pos, vel, rho, nbrs.idx, active, mass), ct)[:3]
-        out[devices] = (*rates, shep, *cots)
+
+        def evaluate(pos, vel, rho, const=const):  # jitted: eager calls are never split
+            rates = compute_rates(pos, vel, rho, nbrs.idx, active, mass, fluid, const, hydro)
+            shep = shepard_filter(pos, rho, nbrs.idx, active, mass, fluid, const)
+            cots = _bwd(fluid, const, hydro, (pos, vel, rho, nbrs.idx, active, mass), ct)[:3]
+            return (*rates, shep, *cots)
+
+        split = "shard_map" in str(jax.make_jaxpr(evaluate)(pos, vel, rho))
+        assert split == (devices == 2)
+        out[devices] = jax.jit(evaluate)(pos, vel, rho)
     for split, whole in zip(out[2], out[1], strict=True):
         assert _rel(split, whole) < 1e-12
 
