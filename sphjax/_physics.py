@@ -14,6 +14,7 @@ import jax
 import jax.numpy as jnp
 
 from ._kernels import Kernel
+from ._parallel import row_sharded
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,20 +149,18 @@ def _blocked(body, table, idx, block: int, devices: int = 1):
     n = table.shape[0]
     if not isinstance(table, jax.core.Tracer):
         devices = 1  # an eager call (outside jit) would compile a new split program each time
-    per_device = -(-n // max(1, devices))
+    per_device = -(-n // devices)
     if 0 < block < per_device:
         per_device = -(-per_device // block) * block
     else:
         block = 0
     if devices <= 1 and block == 0:
         return body(table, table, idx)
-    total = per_device * max(1, devices)
+    total = per_device * devices
     rows = jnp.concatenate([table, jnp.broadcast_to(table[:1], (total - n, table.shape[1]))])
     idx = jnp.concatenate([idx, jnp.full((total - n, idx.shape[1]), n, idx.dtype)])
     local = partial(_map_blocks, body, block=block) if block else body
     if devices > 1:
-        from ._parallel import row_sharded
-
         local = row_sharded(local, devices)
     out = local(table, rows, idx)
     return jax.tree.map(lambda a: a[:n], out)
@@ -338,7 +337,6 @@ def make_hydrostatic_density(const: SPHConstants):
 def constants_from_case(case) -> SPHConstants:
     """SPH constants resolved from a case's [solver] and [tank] sections."""
     from ._kernels import get_kernel
-    from ._parallel import resolve_row_devices
 
     s = case.solver
     return SPHConstants(
@@ -356,7 +354,6 @@ def constants_from_case(case) -> SPHConstants:
         shifting=s.shifting,
         boundary=s.boundary,
         pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
-        row_devices=1 if s.row_devices == "auto" else resolve_row_devices(s.row_devices, 0),
     )
 
 
