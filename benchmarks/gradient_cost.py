@@ -15,8 +15,9 @@ step count is set through the records: ``run.output_dt`` (default 0.02 s) fixes
 wanted steps, so the steps run are ``n_outputs * steps_per_output`` (reported). The
 checkpointing scheme is ``make_rollout``'s: segments of ``segment_outputs`` records (default
 ``make_rollout``'s, about sqrt(n_outputs); or ``--segment-outputs``, which must divide every
-record count) with every segment and every step rematerialised in the backward pass; reverse
-mode stores about ``n_outputs / segment_outputs + segment_outputs * steps_per_output`` carries
+record count) with every segment but the last and every step rematerialised in the backward
+pass (the last segment keeps its steps' residuals from the forward pass); reverse mode stores
+about ``n_outputs / segment_outputs + segment_outputs * steps_per_output`` carries
 (``stored_carries_estimate``, with ``carry_bytes`` the size of one (state, neighbour list)).
 
 The loss is the differentiable first-harmonic wave height at the gauge (x = 2 m),
@@ -395,7 +396,7 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
             "limit": REVERSE_MAX_RATIO,
             "ratios": ratios,
             "max_ratio": max(ratios) if ratios else None,
-            "pass": bool(ratios) and max(ratios) <= REVERSE_MAX_RATIO,
+            "pass": max(ratios) <= REVERSE_MAX_RATIO if ratios else None,  # None: not measured
         },
         "memory_under_4_GiB": {
             "limit_bytes": MEMORY_MAX_BYTES,
@@ -406,7 +407,7 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
             },
             "applicable": applicable,
             "peak_memory_bytes": max(mems) if mems else None,
-            "pass": bool(mems) and max(mems) < MEMORY_MAX_BYTES,
+            "pass": max(mems) < MEMORY_MAX_BYTES if mems else None,
         },
     }
     static = [r for r in static_memory_rows(results) if r["mode"] == "reverse"]
@@ -506,7 +507,7 @@ def main(argv=None) -> int:
 
     if args.quick:
         args.n, args.steps, args.repeats = 1000, "100,400", 1
-    steps_list = [int(s) for s in args.steps.split(",")]
+    steps_list = [int(s) for s in args.steps.split(",") if s]  # "" with --compile-only-steps
     modes = args.modes.split(",")
     results = []
 
@@ -557,7 +558,8 @@ def main(argv=None) -> int:
     print()
     for name, t in targets.items():
         note = "" if t.get("applicable", True) else " (not applicable at these sizes)"
-        print(f"target {name}: {'PASS' if t['pass'] else 'FAIL'}{note}")
+        verdict = "NOT MEASURED" if t["pass"] is None else ("PASS" if t["pass"] else "FAIL")
+        print(f"target {name}: {verdict}{note}")
 
     ok = [r for r in results if "error" not in r and not r.get("compile_only")]
     first = ok[0] if ok else {}

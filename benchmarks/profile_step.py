@@ -11,7 +11,9 @@ On the default wave flume (as ``throughput.py``: 10 m x 0.4 m, Wendland, h = 1.6
 - ``neighbor_rebuild``: a forced rebuild (cell list and candidate search);
 - ``rates``: one evaluation of continuity, momentum, density diffusion and viscosity;
 - ``step``: one full time step of the chosen integrator (rates twice for symplectic, once for
-  verlet, plus boundary kinematics, health checks and list updates).
+  verlet, plus boundary kinematics, health checks and list updates);
+- ``rebuild_count``: the steps, of ``--rebuild-count-steps`` run from rest, after which the
+  list had been rebuilt (how often the skin lets it be reused).
 
 Seconds per call and the share of a step are printed and written to JSON with the device.
 """
@@ -48,11 +50,30 @@ def _time_scan(fn, carry, repeat: int) -> float:
     return best / repeat
 
 
+def _count_rebuilds(step_fn, carry, params, steps: int) -> list[int]:
+    """Steps (1-based) of ``steps`` steps from ``carry`` after which the neighbour list had
+    been rebuilt (its reference positions changed)."""
+
+    def body(c, _):
+        state, nbrs = step_fn(*c, params)
+        return (state, nbrs), jnp.any(nbrs.reference_position != c[1].reference_position)
+
+    run = jax.jit(lambda c: jax.lax.scan(body, c, None, length=steps)[1])
+    changed = jax.device_get(run(carry))
+    return [int(i) + 1 for i in changed.nonzero()[0]]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n-target", type=int, default=20000)
     ap.add_argument("--integrator", default="symplectic", choices=["symplectic", "verlet"])
     ap.add_argument("--repeat", type=int, default=50)
+    ap.add_argument(
+        "--rebuild-count-steps",
+        type=int,
+        default=1000,
+        help="steps run from rest to count neighbour-list rebuilds (0: skip)",
+    )
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
 
@@ -110,6 +131,15 @@ def main(argv=None) -> int:
     for name, sec in stages.items():
         share = sec / stages["step"]
         print(f"  {name:22s} {1e3 * sec:8.3f} ms/call  ({100 * share:5.1f} % of a step)")
+    rebuilds = None
+    if args.rebuild_count_steps > 0:
+        rebuilds = _count_rebuilds(setup.step_fn, carry, params, args.rebuild_count_steps)
+        amortised = len(rebuilds) * stages["neighbor_rebuild"] / args.rebuild_count_steps
+        print(
+            f"  rebuilds in {args.rebuild_count_steps} steps from rest: {len(rebuilds)} "
+            f"(at steps {rebuilds[:10]}{' ...' if len(rebuilds) > 10 else ''}): "
+            f"{100 * amortised / stages['step']:.2f} % of a step on average"
+        )
     out = {
         "benchmark": "profile_step",
         "n_particles": n,
@@ -118,6 +148,9 @@ def main(argv=None) -> int:
         "seconds_per_call": stages,
         "share_of_step": {k: v / stages["step"] for k, v in stages.items()},
         "particle_steps_per_s": n / stages["step"],
+        "rebuild_count": None
+        if rebuilds is None
+        else {"steps": args.rebuild_count_steps, "rebuilt_at_steps": rebuilds},
         **environment(),
     }
     if args.json:

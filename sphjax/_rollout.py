@@ -5,12 +5,14 @@ health)`` of the dynamic wavemaker parameters (a ``WavemakerParams`` PyTree), ji
 changing parameters never recompiles. Only the observations are kept, not the particle history.
 
 Memory: the scan over records is split into segments of ``segment_outputs`` records; each
-segment and each time step is rematerialised (``jax.checkpoint``) in the backward pass, so
-reverse mode stores one carry per segment, one per step of the segment being differentiated
-(with the rates the step evaluated, so that its recomputation skips the pair sums), and the
-residuals of a single step: roughly (n_records / segment_outputs + segment_outputs *
-steps_per_output) carries instead of every step's residuals. Forward mode (``jax.jvp``) stores
-no history at all.
+segment but the last, and each time step, is rematerialised (``jax.checkpoint``) in the
+backward pass, so reverse mode stores one carry per segment, one per step of the segment being
+differentiated (with the rates the step evaluated, so that its recomputation skips the pair
+sums), and the residuals of a single step: roughly (n_records / segment_outputs +
+segment_outputs * steps_per_output) carries instead of every step's residuals. The last
+segment keeps its steps' carries from the forward pass (the peak is the same: its backward
+pass would store them all at once), so reverse mode recomputes n_segments - 1 segments, not
+all of them. Forward mode (``jax.jvp``) stores no history at all.
 
 ``adjoint`` chooses how reverse mode differentiates the SPH rates: "autodiff" (JAX's own
 rules; forward and reverse mode) or "pair_symmetric" (``sphjax._adjoint``: the same
@@ -168,18 +170,21 @@ def make_rollout(
             s = carry[0]
             return carry, observe(s, params, s.step.astype(setup.dtype) * dt)
 
-        @remat
         def segment(carry, params):
             return jax.lax.scan(lambda c, _: one_output(c, params), carry, None, seg)
 
-        (state, nbrs), obs = jax.lax.scan(
-            lambda c, _: segment(c, params), (state, nbrs0), None, n_seg
-        )
-        obs = jax.tree.map(
-            lambda a0, a: jnp.concatenate([a0[None], a.reshape((n_out,) + a.shape[2:])]),
-            obs0,
-            obs,
-        )
+        # Every segment but the last is rematerialised; the last one keeps its steps'
+        # residuals from the forward pass, since its backward pass would store exactly those
+        # at once anyway: the same peak memory, one segment fewer recomputed.
+        carry, parts = (state, nbrs0), [jax.tree.map(lambda a: a[None], obs0)]
+        if n_seg > 1:
+            carry, obs = jax.lax.scan(
+                lambda c, _: remat(segment)(c, params), carry, None, n_seg - 1
+            )
+            parts.append(jax.tree.map(lambda a: a.reshape((a.shape[0] * seg,) + a.shape[2:]), obs))
+        (state, nbrs), obs = segment(carry, params)
+        parts.append(obs)
+        obs = jax.tree.map(lambda *a: jnp.concatenate(a), *parts)
         health = {
             "overflow": did_overflow(nbrs),
             "status": state.status,
