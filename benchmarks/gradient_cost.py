@@ -3,7 +3,8 @@
     python benchmarks/gradient_cost.py [--json OUT.json] [--n 20000] [--steps 1000,4000,16000]
                                        [--modes forward,reverse,jvp] [--output-dt 0.02]
                                        [--adjoint pair_symmetric|autodiff]
-                                       [--segment-outputs K] [--repeats 2] [--quick]
+                                       [--segment-outputs K] [--repeats 2] [--rounds 1]
+                                       [--quick]
                                        [--compile-only-steps 16000]
 
 The case is the wave flume of ``throughput.py`` (10 m x 0.4 m, piston, T = 1.2 s, H = 0.05 m,
@@ -42,6 +43,10 @@ the baseline peak RSS (``ru_maxrss`` after JAX import + set-up), compiles ahead 
 ``peak_bytes_in_use`` is recorded too (and is what the memory target uses there; the parent
 process never initialises a JAX backend, so each subprocess has the device to itself).
 ``compiled.memory_analysis()`` (XLA's static buffer sizes) is recorded where available.
+``--rounds R`` measures every mode R times in turn (forward, reverse, forward, reverse, ...):
+each mode's row then holds its fastest round, and the ratio to the forward run is the median
+over rounds of the ratio within each round, since on a shared machine the speed drifts by
+10-20 % over minutes, which a single forward-then-reverse pair mistakes for a cost.
 
 ``--compile-only-steps`` compiles each mode at those step counts without running it and
 records XLA's buffer assignment (arguments + outputs + temporaries of the compiled program,
@@ -60,6 +65,7 @@ import json
 import math
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -343,13 +349,30 @@ def static_memory_rows(results: list[dict]) -> list[dict]:
     return rows
 
 
+def _paired_ratios(records: list[dict], forward: list[dict]) -> list[float]:
+    """time / forward time, paired by round (``--rounds``), for the rounds where both ran."""
+    fwd = {f.get("round", 0): f["time_s"] for f in forward if "error" not in f}
+    return [
+        r["time_s"] / fwd[r.get("round", 0)]
+        for r in records
+        if "error" not in r and r.get("round", 0) in fwd
+    ]
+
+
 def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
+    """One row per step count. With several rounds a mode's row holds its fastest round, and
+    ``ratio_to_forward`` is the median over rounds of the ratio within each round (each round
+    measures every mode back to back, so the machine's drift cancels in its ratio)."""
     rows, by_steps = [], {}
     for r in results:
         if r.get("compile_only"):
             continue
-        by_steps.setdefault(r["steps_requested"], {})[r["mode"]] = r
-    for steps, modes in sorted(by_steps.items()):
+        by_steps.setdefault(r["steps_requested"], {}).setdefault(r["mode"], []).append(r)
+    for steps, by_mode in sorted(by_steps.items()):
+        modes = {}
+        for mode, recs in by_mode.items():
+            ok = [r for r in recs if "error" not in r]
+            modes[mode] = min(ok, key=lambda r: r["time_s"]) if ok else recs[0]
         fwd = modes.get("forward")
         row = {"steps_requested": steps}
         for mode, r in modes.items():
@@ -371,8 +394,14 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
                 "derivative": r["derivative"],
                 "healthy": r["healthy"],
             }
+            rounds = [x for x in by_mode[mode] if "error" not in x]
+            if len(rounds) > 1:
+                row[mode]["time_s_by_round"] = [x["time_s"] for x in rounds]
             if fwd and "error" not in fwd:
-                row[mode]["ratio_to_forward"] = r["time_s"] / fwd["time_s"]
+                paired = _paired_ratios(by_mode[mode], by_mode["forward"])
+                row[mode]["ratio_to_forward"] = statistics.median(paired)
+                if len(paired) > 1:
+                    row[mode]["ratio_to_forward_by_round"] = paired
         rev, jvp = row.get("reverse", {}), row.get("jvp", {})
         if rev.get("derivative") is not None and jvp.get("derivative") is not None:
             a, b = rev["derivative"], jvp["derivative"]
@@ -483,6 +512,13 @@ def main(argv=None) -> int:
         help="records per checkpointed segment (default: make_rollout's)",
     )
     ap.add_argument("--repeats", type=int, default=2, help="timed calls per measurement")
+    ap.add_argument(
+        "--rounds",
+        type=int,
+        default=1,
+        help="measure every mode this many times in turn; ratios are paired by round and "
+        "the median is reported (the machine's drift then cancels in each ratio)",
+    )
     ap.add_argument("--timeout", type=float, default=None, help="per-measurement limit [s]")
     ap.add_argument(
         "--quick",
@@ -505,6 +541,8 @@ def main(argv=None) -> int:
             json.dump(record, f)
         return 0
 
+    if args.rounds < 1:
+        ap.error(f"--rounds {args.rounds}: must be at least 1")
     if args.quick:
         args.n, args.steps, args.repeats = 1000, "100,400", 1
     steps_list = [int(s) for s in args.steps.split(",") if s]  # "" with --compile-only-steps
@@ -524,20 +562,23 @@ def main(argv=None) -> int:
             "compile_only": compile_only,
         }
 
-    for steps in steps_list:
-        for mode in modes:
-            r = _run_worker(spec(mode, steps), args.timeout)
-            results.append(r)
-            if "error" in r:
-                print(f"steps ~{steps} {mode}: FAILED ({r['error']})", flush=True)
-                print(r.get("stderr_tail", ""), file=sys.stderr)
-            else:
-                print(
-                    f"steps {r['steps']:6d} {mode:8s} N = {r['n_particles']}: "
-                    f"{r['time_s']:.3f} s (compile {r['compile_time_s']:.1f} s), "
-                    f"peak RSS {r['peak_rss_kib'] / 1024:.0f} MiB",
-                    flush=True,
-                )
+    for round_ in range(args.rounds):
+        for steps in steps_list:
+            for mode in modes:
+                r = _run_worker(spec(mode, steps), args.timeout)
+                r["round"] = round_
+                results.append(r)
+                tag = f" (round {round_ + 1}/{args.rounds})" if args.rounds > 1 else ""
+                if "error" in r:
+                    print(f"steps ~{steps} {mode}{tag}: FAILED ({r['error']})", flush=True)
+                    print(r.get("stderr_tail", ""), file=sys.stderr)
+                else:
+                    print(
+                        f"steps {r['steps']:6d} {mode:8s} N = {r['n_particles']}: "
+                        f"{r['time_s']:.3f} s (compile {r['compile_time_s']:.1f} s), "
+                        f"peak RSS {r['peak_rss_kib'] / 1024:.0f} MiB{tag}",
+                        flush=True,
+                    )
     compile_only = [int(s) for s in args.compile_only_steps.split(",") if s]
     for steps in compile_only:
         for mode in modes:
@@ -578,6 +619,7 @@ def main(argv=None) -> int:
             "segment_outputs": args.segment_outputs or "make_rollout default (~sqrt(n_outputs))",
             "compile_only_steps": compile_only,
             "repeats": args.repeats,
+            "rounds": args.rounds,
             "quick": args.quick,
             "gauge_x_m": GAUGE_X,
             "loss": "0.5 * (H - 0.05)^2, H = first-harmonic height over all records",

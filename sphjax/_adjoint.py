@@ -157,7 +157,7 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
     moving = (jnp.asarray(is_fluid) & active)[:, None]
     ct_acc = jnp.where(moving, ct_acc, 0.0).astype(position.dtype)
     # The forward pass's columns, and the cotangents beside them.
-    fields = rate_columns(position, velocity, density, mass, const, hydro_z)
+    fields = rate_columns(position, velocity, density, const, hydro_z)
     if "rho_h" not in fields:
         hydro_z = None
     fields |= {
@@ -168,7 +168,7 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
     if const.xsph > 0.0:
         ct_drift = jnp.where(moving, ct_drift, 0.0).astype(position.dtype)
         fields["ct_dx"], fields["ct_dz"] = ct_drift[:, 0], ct_drift[:, 1]
-    table, index = _table(position, active, is_fluid, **fields)
+    table, index = _table(position, active, is_fluid, mass, **fields)
 
     def block_cotangents(table, rows, idx_rows):
         pairs = _Pairs(table, index, rows, idx_rows, const.support)

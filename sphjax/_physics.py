@@ -92,11 +92,11 @@ def sound_speed(density, const: SPHConstants):
 class _Pairs:
     """Neighbour quantities of a dense list for one block of particles, gathered in one pass.
 
-    ``table`` (N, F) holds every particle's columns (named by ``index``); ``rows`` (B, F) are
-    the rows of the block's own particles and ``idx`` (B, K) their neighbour indices (padding
-    entries equal N). The neighbours' columns are gathered once as (B, K, F): one row gather
-    instead of one per field. ``col(name)`` gives the neighbours' column (B, K), ``own(name)``
-    the particles' own (B, 1).
+    ``table`` (N, F) holds every particle's columns (named by ``index``, see ``_table``);
+    ``rows`` (B, F) are the rows of the block's own particles and ``idx`` (B, K) their
+    neighbour indices (padding entries equal N). The neighbours' columns are gathered once as
+    (B, K, F): one row gather instead of one per field. ``col(name)`` gives the neighbours'
+    column (B, K), ``own(name)`` the particles' own (B, 1); "m" is the mass [kg/m].
     """
 
     def __init__(self, table, index, rows, idx, support):
@@ -106,33 +106,43 @@ class _Pairs:
         self._nb = table[jnp.where(valid, idx, 0)]  # (B, K, F)
         r_ab = jnp.stack([self.own("x") - self.col("x"), self.own("z") - self.col("z")], -1)
         r2 = jnp.sum(r_ab * r_ab, axis=-1)
-        # flags = 2 fluid + active, exact small integers in any float type.
-        own_flags, nb_flags = self.own("flags"), self.col("flags")
-        self.own_fluid, self.nb_fluid = own_flags > 1.5, nb_flags > 1.5
-        self.own_active = (own_flags == 1.0) | (own_flags == 3.0)
-        valid = valid & self.own_active & ((nb_flags == 1.0) | (nb_flags == 3.0))
-        valid = valid & (r2 < support**2)
+        # The mass column carries the flags in its sign (see ``_table``).
+        own_code, nb_code = self._own("m"), self._col("m")
+        self.own_fluid, self.nb_fluid = own_code > 0.0, nb_code > 0.0
+        self.own_active = own_code != 0.0
+        valid = valid & self.own_active & (nb_code != 0.0) & (r2 < support**2)
         # Boundary particles interact with fluid only (dynamic boundary condition).
         valid = valid & (self.own_fluid | self.nb_fluid)
         self.valid, self.r_ab = valid, r_ab
         self.r2 = jnp.where(valid, r2, support**2)
         self.r = jnp.sqrt(self.r2)
 
-    def col(self, name):
+    def _col(self, name):
         return self._nb[..., self._index[name]]
 
-    def own(self, name):
+    def _own(self, name):
         return self._rows[:, self._index[name]][:, None]
 
+    def col(self, name):
+        value = self._col(name)
+        return jnp.abs(value) if name == "m" else value
 
-def _table(position, active, is_fluid, **fields):
-    """The (N, F) column table of every particle and its column index."""
-    cols = {
-        "x": position[:, 0],
-        "z": position[:, 1],
-        "flags": active.astype(position.dtype) + 2.0 * jnp.asarray(is_fluid, position.dtype),
-        **fields,
-    }
+    def own(self, name):
+        value = self._own(name)
+        return jnp.abs(value) if name == "m" else value
+
+
+def _table(position, active, is_fluid, mass, **fields):
+    """The (N, F) column table of every particle and its column index.
+
+    Columns x, z [m], m and ``fields``. The flags ride in the mass column, which saves a
+    gathered column per pair: m for an active fluid particle, -m for an active boundary
+    particle, 0 for an inactive one (masses are positive; an inactive particle's pairs are
+    all invalid, so its mass is never read). ``_Pairs.col("m")`` gives the mass back.
+    """
+    fluid = jnp.asarray(is_fluid)
+    code = jnp.where(active, jnp.where(fluid, mass, -mass), 0.0).astype(position.dtype)
+    cols = {"x": position[:, 0], "z": position[:, 1], "m": code, **fields}
     return jnp.stack(list(cols.values()), axis=1), {name: i for i, name in enumerate(cols)}
 
 
@@ -181,11 +191,11 @@ def _map_blocks(body, table, rows, idx, block: int):
     return jax.tree.map(lambda a: a.reshape((n_blocks * block,) + a.shape[2:]), out)
 
 
-def rate_columns(position, velocity, density, mass, const: SPHConstants, hydro_z=None) -> dict:
-    """The per-particle columns the rate pair sums read besides position and flags: u, w [m/s],
-    rho [kg/m^3], m [kg/m] and, with density diffusion and ``hydro_z``, the hydrostatic
+def rate_columns(position, velocity, density, const: SPHConstants, hydro_z=None) -> dict:
+    """The per-particle columns the rate pair sums read besides position, mass and flags:
+    u, w [m/s], rho [kg/m^3] and, with density diffusion and ``hydro_z``, the hydrostatic
     density rho_h [kg/m^3]."""
-    columns = {"u": velocity[:, 0], "w": velocity[:, 1], "rho": density, "m": mass}
+    columns = {"u": velocity[:, 0], "w": velocity[:, 1], "rho": density}
     if const.delta > 0.0 and hydro_z is not None:
         columns["rho_h"] = hydro_z(position[:, 1])
     return columns
@@ -199,8 +209,8 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
     Returns (acceleration, density_rate, drift); boundary and inactive particles get zero
     acceleration and drift. The pair sums run in blocks of ``const.pair_block`` particles.
     """
-    columns = rate_columns(position, velocity, density, mass, const, hydro_z)
-    table, index = _table(position, active, is_fluid, **columns)
+    columns = rate_columns(position, velocity, density, const, hydro_z)
+    table, index = _table(position, active, is_fluid, mass, **columns)
 
     def block_rates(table, rows, idx_rows):
         gravity = jnp.array([0.0, -const.gravity], table.dtype)
@@ -310,7 +320,7 @@ def shepard_filter(position, density, idx, active, mass, is_fluid, const):
 
     rho_a = sum_b m_b W_ab / sum_b (m_b / rho_b) W_ab, self-contribution included.
     """
-    table, index = _table(position, active, is_fluid, m=mass, vol=mass / density)
+    table, index = _table(position, active, is_fluid, mass, vol=mass / density)
 
     def block_sums(table, rows, idx_rows):
         pairs = _Pairs(table, index, rows, idx_rows, const.support)

@@ -213,3 +213,53 @@ def test_pair_block_auto_resolves_for_the_backend_and_list():
     result = simulate(setup)
     k = result.facts["neighbor_capacity"]
     assert result.facts["pair_block"] == resolve_pair_block("auto", k)
+
+
+def test_parked_particles_and_wall_pairs_do_not_interact():
+    """The pair masks (flags carried in the sign of the mass column): the rates of a cluster
+    with two parked (inactive) fluid particles equal the rates of the cluster without them,
+    parked particles get zero rates, and two boundary particles do not act on each other
+    (moving one wall particle onto another changes no boundary density rate). float64."""
+    import jax.numpy as jnp
+
+    from sphjax._physics import compute_rates, make_hydrostatic_density, shepard_filter
+
+    setup = prepare(_case(solver={"dtype": "float64", "xsph": 0.5, "laminar_viscosity": 1e-6}))
+    const, dp = setup.const, setup.case.tank.dp
+    rng = np.random.default_rng(7)
+    n = 40
+    pos = rng.uniform(0.0, 4 * dp, (n, 2)) - [0.0, 5 * dp]
+    vel = 0.05 * rng.standard_normal((n, 2))
+    rho = const.rho0 * (1 + 1e-3 * rng.standard_normal(n))
+    mass = const.rho0 * dp**2 * (1 + 0.05 * rng.uniform(size=n))
+    fluid = np.arange(n) < 28  # 28 fluid, 12 boundary particles
+    parked = np.zeros(n, bool)
+    parked[[3, 11]] = True
+    rho_h = make_hydrostatic_density(const)
+
+    def rates(keep, active):
+        m = int(keep.sum())
+        idx = np.tile(np.arange(m), (m, 1))
+        idx[np.arange(m), np.arange(m)] = m  # no self pairs (padding = m)
+        args = (jnp.asarray(pos[keep]), jnp.asarray(vel[keep]), jnp.asarray(rho[keep]))
+        idx, active, mass_k = jnp.asarray(idx), jnp.asarray(active), jnp.asarray(mass[keep])
+        out = compute_rates(*args, idx, active, mass_k, fluid[keep], const, rho_h)
+        shep = shepard_filter(args[0], args[2], idx, active, mass_k, fluid[keep], const)
+        return [np.asarray(a) for a in (*out, shep)]
+
+    full = rates(np.ones(n, bool), ~parked)
+    reduced = rates(~parked, np.ones(n - 2, bool))
+    assert np.max(np.abs(full[0])) > 1.0  # the cluster is far from equilibrium: teeth
+    for a, b in zip(full, reduced, strict=True):
+        np.testing.assert_allclose(a[~parked], b, rtol=1e-12, atol=1e-12 * np.max(np.abs(b)))
+    for a in full[:3]:
+        assert np.all(a[parked] == 0.0)
+    np.testing.assert_array_equal(full[3][parked], rho[parked])  # Shepard leaves them alone
+    # Wall-wall pairs: moving wall particle 30 next to wall particle 31 changes no other
+    # wall particle's density rate (with wall-wall pairs, 31's would change: their
+    # velocities differ).
+    pos[30] = pos[31] + [0.3 * dp, 0.0]
+    moved = rates(np.ones(n, bool), ~parked)
+    other_walls = ~fluid
+    other_walls[30] = False
+    np.testing.assert_array_equal(moved[1][other_walls], full[1][other_walls])
