@@ -350,13 +350,10 @@ def static_memory_rows(results: list[dict]) -> list[dict]:
 
 
 def _paired_ratios(records: list[dict], forward: list[dict]) -> list[float]:
-    """time / forward time, paired by round (``--rounds``), for the rounds where both ran."""
-    fwd = {f.get("round", 0): f["time_s"] for f in forward if "error" not in f}
-    return [
-        r["time_s"] / fwd[r.get("round", 0)]
-        for r in records
-        if "error" not in r and r.get("round", 0) in fwd
-    ]
+    """time / forward time, paired by round (``--rounds``), for the rounds where both ran
+    (``records`` and ``forward`` hold successful measurements only)."""
+    fwd = {f.get("round", 0): f["time_s"] for f in forward}
+    return [r["time_s"] / fwd[r.get("round", 0)] for r in records if r.get("round", 0) in fwd]
 
 
 def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
@@ -369,10 +366,12 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
             continue
         by_steps.setdefault(r["steps_requested"], {}).setdefault(r["mode"], []).append(r)
     for steps, by_mode in sorted(by_steps.items()):
-        modes = {}
-        for mode, recs in by_mode.items():
-            ok = [r for r in recs if "error" not in r]
-            modes[mode] = min(ok, key=lambda r: r["time_s"]) if ok else recs[0]
+        ok = {mode: [r for r in recs if "error" not in r] for mode, recs in by_mode.items()}
+        # Each mode's fastest successful round, or its (first) error.
+        modes = {
+            mode: min(ok[mode], key=lambda r: r["time_s"]) if ok[mode] else recs[0]
+            for mode, recs in by_mode.items()
+        }
         fwd = modes.get("forward")
         row = {"steps_requested": steps}
         for mode, r in modes.items():
@@ -394,11 +393,10 @@ def summarise(results: list[dict], n_target: int) -> tuple[list[dict], dict]:
                 "derivative": r["derivative"],
                 "healthy": r["healthy"],
             }
-            rounds = [x for x in by_mode[mode] if "error" not in x]
-            if len(rounds) > 1:
-                row[mode]["time_s_by_round"] = [x["time_s"] for x in rounds]
+            if len(ok[mode]) > 1:
+                row[mode]["time_s_by_round"] = [x["time_s"] for x in ok[mode]]
             if fwd and "error" not in fwd:
-                paired = _paired_ratios(by_mode[mode], by_mode["forward"])
+                paired = _paired_ratios(ok[mode], ok["forward"])
                 row[mode]["ratio_to_forward"] = statistics.median(paired)
                 if len(paired) > 1:
                     row[mode]["ratio_to_forward_by_round"] = paired
