@@ -21,6 +21,7 @@ All observables are smooth functions of the particle state, so they can be diffe
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -70,11 +71,16 @@ def make_observer(
         w1 = wendland_1d(gx[:, None] - position[None, :, 0], hg)
         return jnp.sum(w1 * vol[None, :], axis=1)
 
-    column0 = column(
-        jnp.asarray(layout.position[:n_fluid], dtype),
-        jnp.asarray(layout.density[:n_fluid], dtype),
-        jnp.ones(n_fluid, bool),
-    )
+    def initial_sums():  # jitted below: op by op they cost seconds per new flume size
+        column0 = column(
+            jnp.asarray(layout.position[:n_fluid], dtype),
+            jnp.asarray(layout.density[:n_fluid], dtype),
+            jnp.ones(n_fluid, bool),
+        )
+        rho = jnp.asarray(layout.density[:n_fluid], dtype)
+        return column0, specific_elastic_energy(rho, const)
+
+    column0, elastic0 = jax.jit(initial_sums)()  # elastic0: e(rho_init) per particle [J/kg]
 
     def probe_values(position, velocity, density, active):
         d = probes[:, None, :] - position[None, :, :]
@@ -87,10 +93,6 @@ def make_observer(
         p = pressure(density, const)
         interp = [jnp.sum(wgt * q[None, :], axis=1) / safe for q in (*velocity.T, p)]
         return [jnp.where(wet, v, jnp.nan) for v in interp]
-
-    elastic0 = jnp.sum(
-        mass * specific_elastic_energy(jnp.asarray(layout.density[:n_fluid], dtype), const)
-    )
 
     paddle_rows = np.flatnonzero(layout.kind == PADDLE)
     paddle_mass = jnp.asarray(layout.mass[paddle_rows], dtype)
@@ -122,7 +124,9 @@ def make_observer(
         ke = 0.5 * jnp.sum(m * jnp.sum(vel * vel, axis=1))
         pe = const.gravity * jnp.sum(m * (pos[:, 1] - z0))
         # Relative to the initial state; parked particles hold their initial density.
-        elastic = jnp.sum(mass * specific_elastic_energy(rho, const)) - elastic0
+        # Particle by particle, so that the initial state gives exactly zero and the sum does
+        # not cancel two large totals.
+        elastic = jnp.sum(mass * (specific_elastic_energy(rho, const) - elastic0))
         paddle_x, paddle_u = paddle_motion(params, t)
         force = paddle_force(state.position, state.velocity, state.density, state.active)
         return {

@@ -203,16 +203,18 @@ def _snapshot(setup: Setup, state: SPHState) -> dict:
     n = setup.layout.n_fluid
     from ._physics import pressure
 
-    rho = np.asarray(state.density[:n])
+    # Copied to NumPy first, then sliced: slicing the device arrays runs JAX ops one by one.
+    pos, vel = np.asarray(state.position)[:n], np.asarray(state.velocity)[:n]
+    rho = np.asarray(state.density)[:n]
     return {
         "time": float(state.step) * setup.dt,
-        "x": np.asarray(state.position[:n, 0]),
-        "z": np.asarray(state.position[:n, 1]),
-        "u": np.asarray(state.velocity[:n, 0]),
-        "w": np.asarray(state.velocity[:n, 1]),
+        "x": pos[:, 0],
+        "z": pos[:, 1],
+        "u": vel[:, 0],
+        "w": vel[:, 1],
         "rho": rho,
         "p": np.asarray(pressure(rho, setup.const)),
-        "active": np.asarray(state.active[:n]),
+        "active": np.asarray(state.active)[:n],
     }
 
 
@@ -231,7 +233,10 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
         setup.cache["initial_neighbors"] = nbrs
     state = jax.jit(setup.init_fn)(nbrs, params)
-    records = [jax.tree.map(lambda a: np.asarray(a)[None], setup.observe(state, params, 0.0))]
+    # Jitted: evaluated op by op, the first record cost more than compiling it (4.0 s against
+    # 0.8 s for the tiny flume on the 2-core machine).
+    observe0 = setup.cache.setdefault("observe", jax.jit(setup.observe))
+    records = [jax.tree.map(lambda a: np.asarray(a)[None], observe0(state, params, 0.0))]
     snapshots = [_snapshot(setup, state)] if snapshot_every else []
     compiled: dict = {}  # the ahead-of-time compiled chunk for the current list layout
     compile_s = 0.0

@@ -31,7 +31,7 @@ def _case(boundary="adami", layers=3, **wavemaker):
 def _initial(case):
     setup = prepare(case)
     nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
-    return setup, setup.init_fn(nbrs, setup.params), nbrs
+    return setup, jax.jit(setup.init_fn)(nbrs, setup.params), nbrs
 
 
 def test_config_and_module_list_the_same_conditions():
@@ -83,7 +83,7 @@ def test_escaping_fluid_fails_the_run_above_the_allowed_fraction(allowed, expect
     n_fluid = setup.layout.n_fluid
     moved = np.arange(0, n_fluid, 20)  # 5 %
     pos = state.position.at[moved, 1].add(-1.0)
-    new, _ = setup.step_fn(state.replace(position=pos), nbrs, setup.params)
+    new, _ = jax.jit(setup.step_fn)(state.replace(position=pos), nbrs, setup.params)
     assert int(np.sum(~np.asarray(new.active))) == len(moved)
     assert int(new.status) == expected
 

@@ -188,12 +188,11 @@ def test_pair_blocks_agree_with_one_pass(block):
         return jnp.sum(acc**2) + jnp.sum(drho**2) + jnp.sum(drift**2) + jnp.sum(shep)
 
     blocked = dataclasses.replace(const, pair_block=block)
-    ref, out = rates(const, vel), rates(blocked, vel)
+    ref, out = (jax.jit(lambda v, c=c: rates(c, v))(vel) for c in (const, blocked))
     assert float(jnp.max(jnp.abs(ref[0]))) > 1.0  # the flow is disturbed: the check has teeth
     for a, b in zip(ref, out, strict=True):
         np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * float(jnp.max(jnp.abs(a))))
-    g_ref = jax.grad(loss, argnums=1)(const, vel)
-    g_out = jax.grad(loss, argnums=1)(blocked, vel)
+    g_ref, g_out = (jax.jit(jax.grad(lambda v, c=c: loss(c, v)))(vel) for c in (const, blocked))
     np.testing.assert_allclose(g_out, g_ref, rtol=1e-10, atol=1e-10 * float(jnp.max(abs(g_ref))))
 
 

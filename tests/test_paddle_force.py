@@ -8,6 +8,7 @@ import pytest
 
 import sphjax
 from sphjax._physics import SPHConstants, specific_elastic_energy
+from sphjax._simulate import prepare
 from sphjax._theory import group_speed
 
 RHO0, G, DEPTH = 1000.0, 9.81, 0.2
@@ -30,12 +31,19 @@ def test_still_water_pushes_on_the_paddle_with_the_hydrostatic_thrust():
     thrust = RHO0 * G * DEPTH**2 / 2
     errors = {}
     for dp in (0.02, 0.01):
-        ds = sphjax.run(_case(dp, wavemaker={"kind": "none"}))
+        case = _case(dp, wavemaker={"kind": "none"})
+        ds = sphjax.run(case)
         assert ds.paddle_force.attrs["units"] == "N m-1"
         force = float(ds.paddle_force.values[-10:].mean())
         errors[dp] = abs(force / thrust - 1)
         np.testing.assert_array_equal(ds.paddle_power.values, 0.0)  # the paddle is at rest
-        assert ds.elastic_energy.values[0] == 0.0  # relative to the initial state
+        # Relative to the initial state: zero to the float32 round-off of e(rho), whose
+        # relative error is about eps32 / (rho / rho0 - 1), 1e-4 here: the offset and the
+        # records are evaluated by separate programs (measured 1.0e-5 of the total at dp = 0.01).
+        setup = prepare(case)
+        lay, nf, const = setup.layout, setup.layout.n_fluid, setup.const
+        total = float(np.sum(lay.mass[:nf] * specific_elastic_energy(lay.density[:nf], const)))
+        assert total > 0 and abs(ds.elastic_energy.values[0]) < 1e-4 * total
     assert errors[0.02] < 0.07 and errors[0.01] < 0.04
     assert errors[0.01] < 0.6 * errors[0.02]
 

@@ -45,11 +45,16 @@ def _direct(pos, vol, i, const):
 def _drift(setup, pos, vel):
     lay, const = setup.layout, setup.const
     nbrs = setup.search.allocate(jnp.asarray(pos))
-    _, _, drift = compute_rates(
-        jnp.asarray(pos), jnp.asarray(vel), jnp.asarray(lay.density), nbrs.idx,
-        jnp.ones(len(pos), bool), jnp.asarray(lay.mass), lay.kind == FLUID, const,
-    )  # fmt: skip
-    return np.asarray(drift)
+    fluid = lay.kind == FLUID
+
+    @jax.jit
+    def rates(pos, vel):
+        return compute_rates(
+            pos, vel, jnp.asarray(lay.density), nbrs.idx, jnp.ones(len(pos), bool),
+            jnp.asarray(lay.mass), fluid, const,
+        )  # fmt: skip
+
+    return np.asarray(rates(jnp.asarray(pos), jnp.asarray(vel))[2])
 
 
 def test_a_displaced_particle_is_shifted_back_and_the_surface_is_spared():
@@ -119,6 +124,7 @@ def test_shifting_is_differentiable_at_rest():
         )  # fmt: skip
         return jnp.sum(drift**2) + jnp.sum(drift[:, 0])
 
-    g = jax.grad(loss)(jnp.zeros_like(pos))  # |v| = 0 everywhere: the kink of |v| is smoothed
+    # |v| = 0 everywhere: the kink of |v| is smoothed
+    g = jax.jit(jax.grad(loss))(jnp.zeros_like(pos))
     assert np.all(np.isfinite(np.asarray(g)))
     assert math.isfinite(float(loss(jnp.zeros_like(pos))))
