@@ -1,0 +1,92 @@
+"""Start-up cost: wall time of ``sphjax run CASE`` in a fresh process, import to NetCDF.
+
+A short run is mostly fixed cost: importing JAX, sphjax and jax-md, allocating the neighbour
+list, compiling the time step and the first record. Each case runs in a new Python process
+(``python -c "...sphjax._cli.main..." run CASE --out TMP``), so nothing is cached between
+runs. ``--baseline-src DIR`` runs a second sphjax source tree (e.g. ``git worktree add DIR
+COMMIT``) in the same invocation, alternating with this one, round by round, so that the
+comparison sees the same machine load.
+
+    python benchmarks/startup.py --json OUT.json [--repeats 2] [--baseline-src DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from _common import environment, write_json
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = {
+    "tiny_flume": [str(ROOT / "experiments" / "tiny_flume.toml")],
+    "default_0.2s": [str(ROOT / "experiments" / "default.toml"), "--set", "run.t_end=0.2"],
+}
+_RUN = (
+    "import sys, sphjax; print('sphjax from', sphjax.__file__, file=sys.stderr); "
+    "from sphjax._cli import main; sys.exit(main(sys.argv[1:]))"
+)
+
+
+def run_once(src: Path, case_args: list[str], out: Path) -> dict:
+    env = {**os.environ, "PYTHONPATH": str(src)}
+    t0 = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-c", _RUN, "run", *case_args, "--out", str(out), "--no-progress"],
+        cwd=tempfile.gettempdir(),  # not the checkout: its directory would shadow PYTHONPATH
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    wall = time.perf_counter() - t0
+    if done.returncode != 0:
+        raise RuntimeError(f"sphjax run {case_args} from {src} failed:\n{done.stderr[-3000:]}")
+    loaded = [ln for ln in done.stderr.splitlines() if ln.startswith("sphjax from")]
+    return {"wall_s": wall, "loaded": loaded[0] if loaded else None}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--repeats", type=int, default=2, help="rounds (each runs every variant)")
+    ap.add_argument("--baseline-src", help="another sphjax source tree to compare against")
+    args = ap.parse_args()
+    variants = {"current": ROOT}
+    if args.baseline_src:
+        variants["baseline"] = Path(args.baseline_src).resolve()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for rnd in range(args.repeats):
+            for name, src in variants.items():
+                for case, case_args in CASES.items():
+                    r = run_once(src, case_args, Path(tmp) / f"{name}_{case}.nc")
+                    rows.append({"round": rnd, "variant": name, "case": case, **r})
+                    print(f"round {rnd} {name:8s} {case:13s} {r['wall_s']:7.2f} s", flush=True)
+    summary = {}
+    for name in variants:
+        for case in CASES:
+            walls = [r["wall_s"] for r in rows if r["variant"] == name and r["case"] == case]
+            summary[f"{name}/{case}"] = {"best_s": min(walls), "walls_s": walls}
+    print("\nbest of", args.repeats)
+    for key, val in summary.items():
+        print(f"  {key:24s} {val['best_s']:7.2f} s")
+    write_json(
+        args.json,
+        {
+            "benchmark": "startup",
+            "variants": {k: str(v) for k, v in variants.items()},
+            "cases": CASES,
+            "rows": rows,
+            "summary": summary,
+            "environment": environment(device=False),
+        },
+    )
+
+
+if __name__ == "__main__":
+    main()
