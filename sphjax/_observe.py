@@ -124,8 +124,8 @@ def make_observer(
         ke = 0.5 * jnp.sum(m * jnp.sum(vel * vel, axis=1))
         pe = const.gravity * jnp.sum(m * (pos[:, 1] - z0))
         # Relative to the initial state; parked particles hold their initial density.
-        # Particle by particle, so that the initial state gives exactly zero and the sum does
-        # not cancel two large totals.
+        # Particle by particle, so that the sum does not cancel two large totals; the initial
+        # state gives zero to the float32 round-off of e(rho) (elastic0 is another program's).
         elastic = jnp.sum(mass * (specific_elastic_energy(rho, const) - elastic0))
         paddle_x, paddle_u = paddle_motion(params, t)
         force = paddle_force(state.position, state.velocity, state.density, state.active)
