@@ -46,8 +46,11 @@ def run_once(src: Path, case_args: list[str], out: Path) -> dict:
     wall = time.perf_counter() - t0
     if done.returncode != 0:
         raise RuntimeError(f"sphjax run {case_args} from {src} failed:\n{done.stderr[-3000:]}")
-    loaded = [ln for ln in done.stderr.splitlines() if ln.startswith("sphjax from")]
-    return {"wall_s": wall, "loaded": loaded[0] if loaded else None}
+    loaded = [ln.removeprefix("sphjax from ") for ln in done.stderr.splitlines()]
+    loaded = [ln for ln in loaded if ln.endswith("__init__.py")]
+    if not loaded or not Path(loaded[0]).resolve().is_relative_to(src.resolve()):
+        raise RuntimeError(f"sphjax run was to use the tree {src} but loaded {loaded[:1]}")
+    return {"wall_s": wall, "loaded": loaded[0]}
 
 
 def main() -> None:

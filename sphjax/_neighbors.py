@@ -128,7 +128,7 @@ def make_neighbor_search(
         any_member = jax.lax.psum(jnp.any(moved).astype(jnp.int32), batch_axis) > 0
         return jax.lax.cond(any_member, lambda nb: rebuild(position, nb), lambda nb: nb, nbrs)
 
-    return NeighborSearch(allocate, update, rebuild, r_cutoff + skin, origin)
+    return NeighborSearch(allocate, update, rebuild, cutoff, origin)
 
 
 class _CellListAllocation:
