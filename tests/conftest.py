@@ -1,17 +1,43 @@
-"""Test-session set-up: float64 is available (cases still choose their own dtype), and each
-pytest-xdist worker uses one JAX CPU device.
+"""Test-session set-up: float64 is available (cases still choose their own dtype), each
+pytest-xdist worker uses one JAX CPU device, and the session shares a persistent compilation
+cache of its own.
 
 sphjax declares one JAX CPU device per core (``sphjax._parallel``). With one xdist worker
 per core, a worker splitting its pair sums over every core would compete with the others,
 and a split program waits for its slowest device: each worker keeps one device instead.
 ``tests/test_parallel.py`` runs its split checks in a process of its own with two devices.
+
+Many tests build the same flume more than once (separate runs against a sweep, a stored run
+against a fresh one, a CLI subprocess against the API), and each build traces new closures,
+so JAX compiles the same programs again. The process that starts the session (the xdist
+controller, or the only process with ``-n 0``) creates an empty JAX persistent compilation
+cache in a temporary directory and removes it at exit; the workers and the subprocesses the
+tests start inherit it through ``JAX_COMPILATION_CACHE_DIR``. The cache is keyed by the
+compiled program, so a hit runs exactly the program a fresh compile would build, and since it
+starts empty nothing carries over from an earlier session or another checkout. A
+``JAX_COMPILATION_CACHE_DIR`` set by the user is used as it is.
 """
 
+import atexit
 import os
+import shutil
+import tempfile
 
 if int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) > 1:
     os.environ.setdefault("SPHJAX_CPU_DEVICES", "1")
 
+_CACHE_DIR = "JAX_COMPILATION_CACHE_DIR"
+if _CACHE_DIR not in os.environ and "PYTEST_XDIST_WORKER" not in os.environ:
+    os.environ[_CACHE_DIR] = tempfile.mkdtemp(prefix="sphjax-tests-jax-cache-")
+    atexit.register(shutil.rmtree, os.environ[_CACHE_DIR], ignore_errors=True)
+# Programs that compile in under 0.3 s (single eager operations, mostly) are not worth a file.
+os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0.3")
+
 import jax  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
+jax.config.update("jax_compilation_cache_dir", os.environ[_CACHE_DIR])
+jax.config.update(
+    "jax_persistent_cache_min_compile_time_secs",
+    float(os.environ["JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS"]),
+)
