@@ -90,9 +90,10 @@ def make_neighbor_search(
     partition, space = _jax_md_modules()
     displacement, _ = space.free()
     origin = np.asarray(box_lo, float)
+    box = jnp.asarray(box_size)
     fns = partition.neighbor_list(
         displacement,
-        jnp.asarray(box_size),
+        box,
         r_cutoff=r_cutoff,
         dr_threshold=skin,
         capacity_multiplier=capacity_multiplier,
@@ -100,8 +101,9 @@ def make_neighbor_search(
     )
 
     cutoff = r_cutoff + skin
-    box = jnp.asarray(box_size)
-    if bool(jnp.all(cutoff < box / 3.0)):  # jax-md's condition for using a cell list
+    # jax-md's condition for using a cell list (in float32, as jax-md holds the box), in NumPy:
+    # as JAX operations outside jit each would be compiled for the flume's box.
+    if np.all(np.float32(cutoff) < np.asarray(box_size, np.float32) / np.float32(3.0)):
         cells = _CellListAllocation(partition, fns, box, cutoff, capacity_multiplier)
     else:
         cells = None
