@@ -36,6 +36,8 @@ os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0.3")
 import jax  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
+# JAX reads the two variables when it is first imported; set them again in case a plugin
+# imported it before this file.
 jax.config.update("jax_compilation_cache_dir", os.environ[_CACHE_DIR])
 jax.config.update(
     "jax_persistent_cache_min_compile_time_secs",
