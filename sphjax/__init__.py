@@ -39,6 +39,7 @@ from ._theory import (
     breaking_checks,
     group_speed,
     linear_velocity_amplitudes,
+    madsen_second_order,
     mean_wave_energy,
     phase_speed,
     piston_elevation,
@@ -47,7 +48,7 @@ from ._theory import (
     wavelength,
     wavenumber,
 )
-from ._wavemaker import WavemakerParams, paddle_acceleration, paddle_motion
+from ._wavemaker import PaddleLaw, WavemakerParams, paddle_acceleration, paddle_motion
 
 __all__ = [
     "CUBIC",
@@ -59,6 +60,7 @@ __all__ = [
     "Gauges",
     "Kernel",
     "NeighborOverflowError",
+    "PaddleLaw",
     "Probes",
     "Rollout",
     "Run",
@@ -77,6 +79,7 @@ __all__ = [
     "group_speed",
     "linear_velocity_amplitudes",
     "load_case",
+    "madsen_second_order",
     "make_rollout",
     "mean_paddle_power",
     "mean_wave_energy",

@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from sphjax._geometry import bed_elevation
-from sphjax._theory import GRAVITY, piston_stroke
+from sphjax._theory import GRAVITY, madsen_second_order, piston_stroke
 
 __all__ = [
     "Case",
@@ -331,10 +331,12 @@ class Wavemaker(_Section):
         stroke: full piston stroke S0 [m], > 0. For "piston" give exactly one of height/stroke.
         phase: phase of the paddle motion [rad].
         ramp_periods: length of the start-up ramp of the motion [periods], >= 0.
+        order: 1 (first-order motion, the thesis's) or 2 (Madsen's (1971) second-order
+            correction added, which cancels the free second harmonic; ``sphjax.PaddleLaw``).
         paddle_height: paddle top above the bed [m], > tank depth; None = depth + tank.wall_top.
 
-    For kind "none", period, height, stroke, a non-zero phase and a non-default ramp_periods are
-    errors rather than silently ignored.
+    For kind "none", period, height, stroke, a non-zero phase and a non-default ramp_periods or
+    order are errors rather than silently ignored.
     """
 
     SECTION: ClassVar[str] = "wavemaker"
@@ -344,12 +346,13 @@ class Wavemaker(_Section):
     stroke: float | None = _field("float", None, _POSITIVE, "m")
     phase: float = _field("float", 0.0, unit="rad")
     ramp_periods: float = _field("float", 2.0, _NON_NEGATIVE)
+    order: int = _field("int", 1, _interval(1, 2))
     paddle_height: float | None = _field("float", None, _POSITIVE, "m")
 
     def _validate(self) -> None:
         if self.kind == "none":
             defaults = {f.name: f.default for f in dataclasses.fields(self)}
-            for key in ("period", "height", "stroke", "phase", "ramp_periods"):
+            for key in ("period", "height", "stroke", "phase", "ramp_periods", "order"):
                 if getattr(self, key) != defaults[key]:
                     rule = "not allowed when wavemaker.kind = 'none'"
                     raise _fail(f"wavemaker.{key}", getattr(self, key), rule)
@@ -526,7 +529,7 @@ class Case:
 
     Cross-section rules: gauges lie in [0, tank.length]; probes have x in [0, tank.length] and z
     in [-tank.depth, tank.wall_top]; a given wavemaker.paddle_height exceeds tank.depth; the
-    paddle excursion S0 / 2 is below tank.length.
+    paddle excursion S0 / 2 (plus |e2| with wavemaker.order = 2) is below tank.length.
     """
 
     name: str = "case"
@@ -593,10 +596,15 @@ class Case:
                 )
                 raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
         stroke = wavemaker.resolved_stroke(depth, self.solver.gravity)
-        if not math.isfinite(stroke) or stroke / 2 >= tank.length:
+        excursion, what = stroke / 2, "S0 / 2"
+        if wavemaker.order == 2 and math.isfinite(stroke):
+            g = self.solver.gravity
+            excursion += abs(float(madsen_second_order(stroke, wavemaker.period, depth, g)))
+            what = "S0 / 2 + |e2|"
+        if not math.isfinite(excursion) or excursion >= tank.length:
             key = "stroke" if wavemaker.stroke is not None else "height"
             rule = (
-                f"the paddle excursion S0 / 2 = {stroke / 2:g} m must be < tank.length "
+                f"the paddle excursion {what} = {excursion:g} m must be < tank.length "
                 f"= {tank.length:g} [m]"
             )
             raise _fail(f"wavemaker.{key}", getattr(wavemaker, key), rule)

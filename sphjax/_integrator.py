@@ -24,7 +24,7 @@ from ._physics import (
     make_hydrostatic_density,
     shepard_filter,
 )
-from ._wavemaker import WavemakerParams, paddle_acceleration, paddle_motion
+from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams, paddle_acceleration, paddle_motion
 
 OK, NAN, DENSITY, ESCAPED = 0, 1, 2, 3
 STATUS_MESSAGES = {
@@ -99,8 +99,10 @@ class _Flume:
         keep_previous=False,
         max_escaped_fraction: float = 0.01,
         rates_fn=compute_rates,
+        paddle_law: PaddleLaw = FIRST_ORDER,
     ):
         self.rates_fn = rates_fn
+        self.paddle_law = paddle_law
         self.const, self.search, self.dtype, self.max_dev = const, search, dtype, max_dev
         # Fluid particles allowed to leave the domain before the run counts as failed.
         self.max_escaped = int(max_escaped_fraction * layout.n_fluid)
@@ -123,7 +125,7 @@ class _Flume:
 
     def impose(self, position, velocity, density, params, t):
         """Impose wall/paddle kinematics at time t; boundary density never drops below rho0."""
-        x, v = paddle_motion(params, t)
+        x, v = paddle_motion(params, t, self.paddle_law)
         zero = jnp.zeros_like(x)
         pos_b = self.position0 + jnp.where(self.is_paddle[:, None], jnp.stack([x, zero]), 0.0)
         vel_b = jnp.where(self.is_paddle[:, None], jnp.stack([v, zero]), 0.0)
@@ -137,7 +139,7 @@ class _Flume:
         """(acceleration, density_rate, drift, density) at time t [s]; the density returned
         has the boundary particles' set by ``solver.boundary`` = "adami" (else unchanged)."""
         if self.const.boundary == "adami":
-            a_p = paddle_acceleration(params, t)
+            a_p = paddle_acceleration(params, t, self.paddle_law)
             zero = jnp.zeros_like(a_p)
             on_paddle = self.is_paddle[self.n_fluid :, None]  # boundary rows follow the fluid
             wall_acc = jnp.where(on_paddle, jnp.stack([a_p, zero]), 0.0)
@@ -244,6 +246,7 @@ def symplectic(
     dtype=jnp.float32,
     max_escaped_fraction: float = 0.01,
     rates_fn=compute_rates,
+    paddle_law: PaddleLaw = FIRST_ORDER,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the symplectic step of SPHysics/DualSPHysics.
 
@@ -252,11 +255,12 @@ def symplectic(
     evaluations (at n + 1/2, and at n + 1 for the next predictor), second order.
     refresh_fn(state, nbrs, params) -> state with its cached rates recomputed (after
     re-allocation). rates_fn: ``compute_rates`` or a function with its signature and values
-    (``sphjax._adjoint.pair_symmetric_rates``: another reverse-mode rule).
+    (``sphjax._adjoint.pair_symmetric_rates``: another reverse-mode rule). paddle_law: the
+    paddle's static motion law (``sphjax.PaddleLaw``; default first order).
     """
     f = _Flume(
         layout, const, search, max_density_deviation, dtype, dt,
-        max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn,
+        max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn, paddle_law=paddle_law,
     )  # fmt: skip
     dt = f.dt
 
@@ -292,6 +296,7 @@ def verlet(
     max_escaped_fraction: float = 0.01,
     euler_every: int = 40,
     rates_fn=compute_rates,
+    paddle_law: PaddleLaw = FIRST_ORDER,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the Verlet scheme of DualSPHysics.
 
@@ -303,11 +308,11 @@ def verlet(
     with the rates F, D, drift at level n, and every ``euler_every`` steps (and the first) an
     Euler step v(n+1) = v(n) + dt F(n), rho(n+1) = rho(n) + dt D(n) that keeps the even and
     odd steps from drifting apart (Monaghan 1994; DualSPHysics' ``VerletSteps`` = 40).
-    rates_fn: as for :func:`symplectic`.
+    rates_fn, paddle_law: as for :func:`symplectic`.
     """
     f = _Flume(
         layout, const, search, max_density_deviation, dtype, dt, keep_previous=True,
-        max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn,
+        max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn, paddle_law=paddle_law,
     )  # fmt: skip
     dt = f.dt
 

@@ -30,7 +30,7 @@ import numpy as np
 from ._geometry import FLUID, PADDLE, Layout
 from ._kernels import wendland_1d
 from ._physics import SPHConstants, pair_acceleration, pressure, specific_elastic_energy
-from ._wavemaker import paddle_motion
+from ._wavemaker import FIRST_ORDER, PaddleLaw, paddle_motion
 
 OBSERVATION_NAMES = (
     "eta",
@@ -53,11 +53,13 @@ def make_observer(
     probe_points,
     dtype=jnp.float32,
     gauge_h: float | None = None,
+    paddle_law: PaddleLaw = FIRST_ORDER,
 ):
     """Build ``observe(state, params, t) -> dict`` of the quantities in ``OBSERVATION_NAMES``.
 
     gauge_x: (G,) gauge positions [m]; probe_points: (P, 2) probe (x, z) [m];
-    gauge_h: smoothing length of the gauge's 1-D kernel [m] (default: the SPH h).
+    gauge_h: smoothing length of the gauge's 1-D kernel [m] (default: the SPH h);
+    paddle_law: the paddle's motion law, for its recorded position and velocity.
     """
     n_fluid = layout.n_fluid
     assert np.all(layout.kind[:n_fluid] == FLUID)
@@ -129,7 +131,7 @@ def make_observer(
         # Particle by particle, so that the sum does not cancel two large totals; the initial
         # state gives zero to the float32 round-off of e(rho) (elastic0 is another program's).
         elastic = jnp.sum(mass * (specific_elastic_energy(rho, const) - elastic0))
-        paddle_x, paddle_u = paddle_motion(params, t)
+        paddle_x, paddle_u = paddle_motion(params, t, paddle_law)
         force = paddle_force(state.position, state.velocity, state.density, state.active)
         return {
             "eta": eta,

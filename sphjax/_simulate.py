@@ -25,7 +25,8 @@ from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_se
 from ._observe import make_observer
 from ._parallel import resolve_row_devices
 from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
-from ._wavemaker import WavemakerParams
+from ._theory import madsen_second_order
+from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
 
 
 class SimulationError(RuntimeError):
@@ -75,6 +76,13 @@ def default_params(case, dtype=None) -> WavemakerParams:
     return WavemakerParams.create(stroke, period, wm.phase, wm.ramp_periods, dtype)
 
 
+def paddle_law(case) -> PaddleLaw:
+    """The static motion law of ``case``'s paddle (``wavemaker.order``, depth, gravity)."""
+    if case.wavemaker.order == 1:
+        return FIRST_ORDER
+    return PaddleLaw(order=case.wavemaker.order, depth=case.tank.depth, gravity=case.solver.gravity)
+
+
 def prepare(
     case,
     max_stroke: float | None = None,
@@ -99,7 +107,13 @@ def prepare(
     params = default_params(case, dtype)
     stroke = float(params.stroke) if max_stroke is None else max_stroke
     period = float(params.period) if min_period is None else min_period
-    paddle_speed = 0.5 * stroke * 2 * math.pi / period
+    law = paddle_law(case)
+    second = 0.0  # the amplitude of Madsen's term [m] at the largest stroke, if any
+    if law.order == 2:
+        for p in (period, float(params.period)):  # the shortest period and the case's
+            e2 = madsen_second_order(stroke, p, law.depth, law.gravity)
+            second = max(second, abs(float(e2)))
+    paddle_speed = (0.5 * stroke + 2.0 * second) * 2 * math.pi / period
     dt_bound = stable_time_step(const, case.solver.cfl, max_speed=paddle_speed)
     steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))
     dt = case.run.output_dt / steps_per_output
@@ -107,7 +121,7 @@ def prepare(
     skin = case.solver.neighbor_skin * const.h
     layout = build_layout(
         case,
-        max_excursion=0.5 * stroke,
+        max_excursion=0.5 * stroke + second,
         rho0=const.rho0,
         gravity=const.gravity,
         b=const.b,
@@ -133,9 +147,15 @@ def prepare(
         dtype,
         max_escaped_fraction=case.solver.max_escaped_fraction,
         rates_fn=rates_fn,
+        paddle_law=law,
     )
     observe = make_observer(
-        layout, const, case.gauges.x, case.probes.points or np.zeros((0, 2)), dtype
+        layout,
+        const,
+        case.gauges.x,
+        case.probes.points or np.zeros((0, 2)),
+        dtype,
+        paddle_law=law,
     )
     return Setup(
         case,

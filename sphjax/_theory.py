@@ -90,6 +90,28 @@ def piston_stroke(height, period, depth, g: float = GRAVITY):
     return height / biesel_piston(wavenumber(period, depth, g) * depth)
 
 
+def madsen_second_order(stroke, period, depth, g: float = GRAVITY, iterations: int = 40):
+    """Amplitude e2 [m] of Madsen's (1971) second-order piston motion.
+
+    The paddle motion x_p = (S0/2) sin(sigma t + theta) + e2 sin(2 sigma t + 2 theta) makes the
+    wave (H/2) cos(sigma t + theta - k x) with its Stokes second-order bound harmonic and no
+    free second harmonic (which a first-order motion also makes, and which beats with the bound
+    one along the flume). With H = m1 S0 (m1 = H/S0 from Biesel, ``biesel_piston``):
+
+        e2 = H^2 / (32 d) (3 cosh(kd) / sinh(kd)^3 - 2 / m1)
+
+    stroke: full stroke S0 [m]; period: T [s]; depth: d [m]. In shallow water it tends to
+    3 H^2 / (32 k^3 d^4), the stroke that carries the bound harmonic's flux. Madsen's theory
+    is depth-averaged (long waves); at kd ~ 1 it removes most of the free harmonic, not all
+    of it (Schaeffer 1996). Differentiable in all arguments.
+    """
+    xp = _xp(stroke, period, depth)
+    kd = wavenumber(period, depth, g, iterations) * depth
+    m1 = biesel_piston(kd)
+    height = m1 * stroke
+    return height**2 / (32.0 * depth) * (3.0 * xp.cosh(kd) / xp.sinh(kd) ** 3 - 2.0 / m1)
+
+
 def piston_elevation(
     stroke: float,
     period: float,

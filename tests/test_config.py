@@ -308,13 +308,30 @@ def test_piston_needs_period():
 
 @pytest.mark.parametrize(
     ("key", "value"),
-    [("period", 1.5), ("height", 0.05), ("stroke", 0.1), ("phase", 1.0), ("ramp_periods", 1.0)],
+    [
+        ("period", 1.5),
+        ("height", 0.05),
+        ("stroke", 0.1),
+        ("phase", 1.0),
+        ("ramp_periods", 1.0),
+        ("order", 2),
+    ],
 )
 def test_options_not_allowed_with_kind_none(key, value):
     raises(
         {**MINIMAL, "wavemaker": {"kind": "none", key: value}},
         f"wavemaker.{key} = {value!r}: not allowed when wavemaker.kind = 'none'",
     )
+
+
+@pytest.mark.parametrize("order", [0, 3])
+def test_wavemaker_order_is_one_or_two(order):
+    raises(with_section(PISTON, "wavemaker", order=order), f"wavemaker.order = {order}: must be")
+
+
+def test_wavemaker_order_must_be_an_integer():
+    with pytest.raises(CaseError, match=r"wavemaker\.order"):
+        Case.from_dict(with_section(PISTON, "wavemaker", order=1.5))
 
 
 def test_unknown_wavemaker_kind():

@@ -61,10 +61,8 @@ def _h_of(rollout, stroke, period):
 @pytest.fixture(scope="module")
 def derivatives(rollout):
     f = jax.jit(lambda s, t: _h_of(rollout, s, t))
-    h0 = float(f(STROKE, PERIOD))
-    rev_s, rev_t = (
-        float(g) for g in jax.grad(lambda s, t: f(s, t), argnums=(0, 1))(STROKE, PERIOD)
-    )
+    h0, (rev_s, rev_t) = jax.value_and_grad(f, argnums=(0, 1))(STROKE, PERIOD)
+    h0, rev_s, rev_t = float(h0), float(rev_s), float(rev_t)
     _, fwd_s = jax.jvp(lambda s: f(s, PERIOD), (STROKE,), (1.0,))
     eps_s, eps_t = 3e-4, 1e-3
     fd_s = (float(f(STROKE + eps_s, PERIOD)) - float(f(STROKE - eps_s, PERIOD))) / (2 * eps_s)

@@ -115,3 +115,31 @@ def test_piston_elevation_of_a_later_window_is_the_same_record():
     )
     with pytest.raises(ValueError, match="whole number of steps"):
         sphjax.piston_elevation(0.03, 1.0, 0.25, 1.2, t[50:] + 0.005)
+
+
+def test_madsen_second_order_tends_to_the_long_wave_flux_stroke():
+    """In shallow water Madsen's e2 carries the flux of the bound second harmonic,
+    3 H^2 / (32 k^3 d^4) (the bound wave 3 H^2 / (16 k^2 d^3) at speed sqrt(g d))."""
+    for period in (20.0, 40.0):
+        depth, height = 0.2, 0.001
+        k = sphjax.wavenumber(period, depth)
+        stroke = sphjax.piston_stroke(height, period, depth)
+        e2 = sphjax.madsen_second_order(stroke, period, depth)
+        assert e2 == pytest.approx(3 * height**2 / (32 * k**3 * depth**4), rel=2e-3)
+    # Quadratic in the stroke, and small at kd ~ 1, where the two terms nearly cancel.
+    e2 = sphjax.madsen_second_order(0.04, 1.0, 0.2)
+    assert sphjax.madsen_second_order(0.08, 1.0, 0.2) == pytest.approx(4 * e2, rel=1e-12)
+    assert abs(e2) < 0.01 * 0.02
+
+
+def test_madsen_second_order_is_differentiable():
+    import jax
+
+    grad = jax.grad(sphjax.madsen_second_order, argnums=(0, 1))(0.08, 1.5, 0.2)
+    eps = 1e-6
+    for i, (s, t) in enumerate(((0.08 + eps, 1.5), (0.08, 1.5 + eps))):
+        minus = ((0.08 - eps, 1.5), (0.08, 1.5 - eps))[i]
+        fd = (sphjax.madsen_second_order(s, t, 0.2) - sphjax.madsen_second_order(*minus, 0.2)) / (
+            2 * eps
+        )
+        assert float(grad[i]) == pytest.approx(fd, rel=1e-6)
