@@ -190,6 +190,7 @@ def calibrate(
         case,
         max_stroke=max_stroke,
         min_period=float(periods.min()),
+        max_period=float(periods.max()),
         batch_axis=batch_axis,
         adjoint="pair_symmetric" if fast_reverse else "autodiff",
     )

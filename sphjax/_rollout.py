@@ -107,6 +107,7 @@ def make_rollout(
     *,
     max_stroke: float | None = None,
     min_period: float | None = None,
+    max_period: float | None = None,
     segment_outputs: int | None = None,
     checkpoint: bool = True,
     batch_axis: str | None = None,
@@ -116,7 +117,8 @@ def make_rollout(
 
     max_stroke [m], min_period [s]: the largest stroke and shortest period the rollout will be
     called with (they size the paddle's room and the time step; default: 2x the case's stroke
-    and its period). segment_outputs: records per checkpointed segment (default: the divisor of
+    and its period); max_period [s]: the longest period, which sizes the room for Madsen's term
+    with ``wavemaker.order = 2`` (default: the case's). segment_outputs: records per checkpointed segment (default: the divisor of
     the record count nearest sqrt(records / steps_per_output), which minimises stored carries).
     checkpoint: rematerialise segments and steps in reverse mode.
     batch_axis: for a rollout called under ``jax.vmap(..., axis_name=batch_axis)`` (several
@@ -132,7 +134,12 @@ def make_rollout(
     stroke0 = case.wavemaker.resolved_stroke(case.tank.depth, case.solver.gravity)
     max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
     setup = prepare(
-        case, max_stroke=max_stroke, min_period=min_period, batch_axis=batch_axis, adjoint=adjoint
+        case,
+        max_stroke=max_stroke,
+        min_period=min_period,
+        max_period=max_period,
+        batch_axis=batch_axis,
+        adjoint=adjoint,
     )
     n_out = setup.n_outputs
     # Reverse mode keeps ~ n_out / seg + seg * steps_per_output carries: balance the two.

@@ -89,12 +89,15 @@ def prepare(
     min_period: float | None = None,
     batch_axis: str | None = None,
     adjoint: str = "autodiff",
+    max_period: float | None = None,
 ) -> Setup:
     """Resolve ``case`` into a ``Setup``.
 
     max_stroke [m], min_period [s]: the largest stroke and shortest period the run (or a sweep
     or calibration sharing this set-up) will use; they size the paddle's room to move and the
-    flow-speed allowance of the time step. Default: the case's own.
+    flow-speed allowance of the time step. Default: the case's own. max_period [s]: the
+    longest period, for ``wavemaker.order = 2`` only (Madsen's term, which the paddle's room
+    must hold, grows with the period in shallow water); default the case's.
     batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
     (sweeps, vmapped rollouts, multi-target calibration): the neighbour rebuild is then decided
     once per batch (``_neighbors``).
@@ -108,11 +111,12 @@ def prepare(
     stroke = float(params.stroke) if max_stroke is None else max_stroke
     period = float(params.period) if min_period is None else min_period
     law = paddle_law(case)
-    second = 0.0  # the amplitude of Madsen's term [m] at the largest stroke, if any
+    second = 0.0  # the largest amplitude of Madsen's term [m] at the largest stroke, if any
     if law.order == 2:
-        for p in (period, float(params.period)):  # the shortest period and the case's
-            e2 = madsen_second_order(stroke, p, law.depth, law.gravity)
-            second = max(second, abs(float(e2)))
+        longest = float(params.period) if max_period is None else max_period
+        lo, hi = sorted((min(period, float(params.period)), max(longest, float(params.period))))
+        e2 = madsen_second_order(stroke, np.linspace(lo, hi, 33), law.depth, law.gravity)
+        second = float(np.max(np.abs(e2)))
     paddle_speed = (0.5 * stroke + 2.0 * second) * 2 * math.pi / period
     dt_bound = stable_time_step(const, case.solver.cfl, max_speed=paddle_speed)
     steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))

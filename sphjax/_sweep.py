@@ -157,17 +157,23 @@ class _Program:
     fns: tuple  # chunk, init, refresh, observe, rebuild
 
 
-_PROGRAMS: dict = {}  # (case JSON, max_stroke, min_period) -> _Program; a few, newest last
+_PROGRAMS: dict = {}  # (case JSON, max_stroke, min_period, max_period) -> _Program; a few
 _MAX_PROGRAMS = 4
 
 
-def _program(case: Case, max_stroke: float, min_period: float) -> _Program:
+def _program(case: Case, max_stroke: float, min_period: float, max_period: float) -> _Program:
     """The (cached) program of a static set-up: repeated sweeps of one set-up, such as the
     tasks a Dask worker runs one after the other, compile once per batch shape."""
-    key = (case.to_json(resolved=False), float(max_stroke), float(min_period))
+    key = (case.to_json(resolved=False), float(max_stroke), float(min_period), float(max_period))
     prog = _PROGRAMS.pop(key, None)
     if prog is None:
-        setup = prepare(case, max_stroke=max_stroke, min_period=min_period, batch_axis=MEMBER_AXIS)
+        setup = prepare(
+            case,
+            max_stroke=max_stroke,
+            min_period=min_period,
+            max_period=max_period,
+            batch_axis=MEMBER_AXIS,
+        )
         dtype, size = setup.dtype, _chunk_size(setup, None)
         fns = (
             jax.jit(jax.vmap(make_chunk(setup, size), axis_name=MEMBER_AXIS)),
@@ -190,6 +196,7 @@ def _run_batch(
     *,
     max_stroke: float,
     min_period: float,
+    max_period: float,
     labels=None,
     progress: bool = False,
     devices=None,
@@ -206,7 +213,7 @@ def _run_batch(
         # The members are sharded over the devices (or placed on the one chosen): each
         # member's pair sums stay on its own device.
         case = case.with_overrides({"solver.row_devices": 1})
-    prog = _program(case, max_stroke, min_period)
+    prog = _program(case, max_stroke, min_period, max_period)
     setup = prog.setup
     dtype, search, spo = setup.dtype, setup.search, setup.steps_per_output
     n_members = len(periods)
@@ -325,7 +332,9 @@ def _run_batch(
     return {"times": times, "records": recs, "facts": facts}
 
 
-def _sweep_task(case_json: str, periods, strokes, max_stroke, min_period, labels) -> dict:
+def _sweep_task(
+    case_json: str, periods, strokes, max_stroke, min_period, max_period, labels
+) -> dict:
     """A Dask task: the local vmapped sweep of some members (NumPy results)."""
     case = Case.from_dict(json.loads(case_json))
     return _run_batch(
@@ -334,13 +343,24 @@ def _sweep_task(case_json: str, periods, strokes, max_stroke, min_period, labels
         strokes,
         max_stroke=max_stroke,
         min_period=min_period,
+        max_period=max_period,
         labels=labels,
         progress=False,
     )
 
 
 def _run_dask(
-    case, periods, strokes, *, max_stroke, min_period, labels, client, per_task, progress
+    case,
+    periods,
+    strokes,
+    *,
+    max_stroke,
+    min_period,
+    max_period,
+    labels,
+    client,
+    per_task,
+    progress,
 ):
     try:
         import distributed
@@ -373,6 +393,7 @@ def _run_dask(
                 list(strokes[sl]),
                 max_stroke,
                 min_period,
+                max_period,
                 list(labels[sl]),
                 pure=False,
             )
@@ -563,7 +584,7 @@ def sweep(
                 "local devices; leave devices = None"
             )
     periods, name, values, grid = _members(case, period, stroke, height)
-    max_stroke, min_period = float(grid.max()), min(periods)
+    max_stroke, min_period, max_period = float(grid.max()), min(periods), max(periods)
     flat_p = [p for p in periods for _ in values]
     flat_s = [float(s) for s in grid.ravel()]
     labels = [
@@ -581,6 +602,7 @@ def sweep(
             flat_s,
             max_stroke=max_stroke,
             min_period=min_period,
+            max_period=max_period,
             labels=labels,
             client=client,
             per_task=members_per_task,
@@ -593,6 +615,7 @@ def sweep(
             flat_s,
             max_stroke=max_stroke,
             min_period=min_period,
+            max_period=max_period,
             labels=labels,
             progress=progress,
             devices=devices,

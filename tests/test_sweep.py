@@ -102,6 +102,25 @@ def test_vmapped_sweep_equals_separate_runs(local):
                 )
 
 
+def test_second_order_members_move_with_their_own_madsen_term():
+    """With ``wavemaker.order = 2`` each member's paddle adds Madsen's term of its own period
+    and stroke (e2 is computed in the step from the member's parameters)."""
+    import jax
+
+    periods = [0.8, 2.0]
+    ds = sweep(_case({"wavemaker.order": 2}), period=periods, stroke=[0.04])
+    law = sphjax.PaddleLaw(order=2, depth=0.2)
+    for period in periods:
+        params = sphjax.WavemakerParams.create(0.04, period, 0.0, 0.5)
+        t = ds.time.values
+        expected = jax.vmap(lambda s, p=params: sphjax.paddle_motion(p, s, law)[0])(t)
+        member = ds["paddle_x"].sel(period=period, stroke=0.04).values
+        np.testing.assert_allclose(member, expected, rtol=1e-9, atol=1e-12)
+    # Madsen's term is not negligible for the longer period: first order would differ.
+    first = jax.vmap(lambda s: sphjax.paddle_motion(params, s)[0])(ds.time.values)
+    assert np.max(np.abs(np.asarray(first) - member)) > 3e-5  # 0.3 s, inside the ramp
+
+
 def test_overflowing_list_is_reallocated_for_the_batch_and_matches(local):
     small = sweep(_case({"solver.neighbor_capacity": 0.6}), period=PERIODS, stroke=[0.04])
     assert small.attrs["neighbor_reallocations"] >= 1

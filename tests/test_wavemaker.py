@@ -76,7 +76,7 @@ def test_paddle_law_is_validated():
 def test_second_order_paddle_gets_room_for_madsens_term():
     """The tank behind the paddle is sized for its largest excursion, S0/2 + |e2|."""
 
-    def layout(order):
+    def layout(order, **sizes):
         case = sphjax.Case.from_dict(
             {
                 "tank": {"length": 2.0, "depth": 0.2, "dp": 0.02},
@@ -84,12 +84,16 @@ def test_second_order_paddle_gets_room_for_madsens_term():
                 "run": {"t_end": 1.0, "output_dt": 0.1},
             }
         )
-        return prepare(case).layout
+        return prepare(case, **sizes).layout
 
     e2 = float(sphjax.madsen_second_order(0.1, 2.5, 0.2))
     assert e2 > 0.1 * 0.05
     extra = layout(1).domain_lo[0] - layout(2).domain_lo[0]
     assert extra == pytest.approx(e2, rel=1e-6)
+    # A sweep or calibration up to longer periods and larger strokes gets room for those.
+    wide = layout(1).domain_lo[0] - layout(2, max_stroke=0.12, max_period=3.0).domain_lo[0]
+    e2_wide = float(sphjax.madsen_second_order(0.12, 3.0, 0.2))
+    assert wide == pytest.approx(0.01 + e2_wide, rel=1e-6)
 
 
 @pytest.mark.parametrize("order", [1, 2])
