@@ -118,8 +118,9 @@ def make_rollout(
     max_stroke [m], min_period [s]: the largest stroke and shortest period the rollout will be
     called with (they size the paddle's room and the time step; default: 2x the case's stroke
     and its period); max_period [s]: the longest period, which sizes the room for Madsen's term
-    with ``wavemaker.order = 2`` (default: the case's). segment_outputs: records per checkpointed segment (default: the divisor of
-    the record count nearest sqrt(records / steps_per_output), which minimises stored carries).
+    with ``wavemaker.order = 2`` (default: the case's). segment_outputs: records per
+    checkpointed segment (default: the divisor of the record count nearest
+    sqrt(records / steps_per_output), which minimises stored carries).
     checkpoint: rematerialise segments and steps in reverse mode.
     batch_axis: for a rollout called under ``jax.vmap(..., axis_name=batch_axis)`` (several
     parameter sets at once): the members then share each neighbour-rebuild decision, instead of

@@ -103,7 +103,7 @@ def _kinematics(params: WavemakerParams, t, law: PaddleLaw):
         sin, cos = jnp.sin(n * phase), jnp.cos(n * phase)
         w = n * sigma
         x = x + big_r * amp * sin
-        v = v + amp * (dr * sin + big_r * w * cos)
+        v = v + big_r * amp * w * cos + dr * amp * sin  # first order: the thesis's rounding
         a = a + amp * ((ddr - big_r * w**2) * sin + 2.0 * dr * w * cos)
     return x, v, a
 
