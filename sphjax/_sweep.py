@@ -40,7 +40,7 @@ from ._neighbors import MEMBER_AXIS, capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
 from ._physics import resolve_pair_block
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
-from ._theory import piston_stroke
+from ._theory import madsen_second_order, piston_stroke
 from ._wavemaker import WavemakerParams
 
 __all__ = ["sweep"]
@@ -109,12 +109,17 @@ def _members(case: Case, period, stroke, height):
         strokes = _positive_list("stroke", stroke, "m")
         grid = np.array([[s for s in strokes] for _ in periods])
         name, values = "stroke", strokes
-    bad = ~np.isfinite(grid) | (grid / 2 >= case.tank.length)
+    excursion, what = grid / 2, "S0 / 2"
+    if wm.order == 2:  # Madsen's term of each member's own stroke and period
+        e2 = madsen_second_order(grid, np.asarray(periods, float)[:, None], depth, g)
+        excursion, what = excursion + np.abs(e2), "S0 / 2 + |e2|"
+    bad = ~np.isfinite(excursion) | (excursion >= case.tank.length)
     if bad.any():
         i, j = map(int, np.argwhere(bad)[0])
         raise ValueError(
             f"{name} = {values[j]!r} at period = {periods[i]!r} s: the stroke {grid[i, j]:g} m "
-            f"gives a paddle excursion S0 / 2 that must be < tank.length = {case.tank.length:g} m"
+            f"gives a paddle excursion {what} = {excursion[i, j]:g} m that must be < "
+            f"tank.length = {case.tank.length:g} m"
         )
     return periods, name, values, grid
 
@@ -164,7 +169,9 @@ _MAX_PROGRAMS = 4
 def _program(case: Case, max_stroke: float, min_period: float, max_period: float) -> _Program:
     """The (cached) program of a static set-up: repeated sweeps of one set-up, such as the
     tasks a Dask worker runs one after the other, compile once per batch shape."""
-    key = (case.to_json(resolved=False), float(max_stroke), float(min_period), float(max_period))
+    # The longest period sizes the paddle's room only for a second-order paddle.
+    longest = float(max_period) if case.wavemaker.order == 2 else None
+    key = (case.to_json(resolved=False), float(max_stroke), float(min_period), longest)
     prog = _PROGRAMS.pop(key, None)
     if prog is None:
         setup = prepare(
@@ -518,6 +525,7 @@ def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> 
         **{k: _attr(v) for k, v in facts.items()},
         "max_stroke_m": max_stroke,
         "min_period_s": min_period,
+        "max_period_s": max(float(p) for p in periods),
         "Conventions": "CF-1.8",
     }
     return xr.Dataset(data_vars, coords, attrs)

@@ -106,7 +106,9 @@ def madsen_second_order(stroke, period, depth, g: float = GRAVITY, iterations: i
     of it (Schaeffer 1996). Differentiable in all arguments.
     """
     xp = _xp(stroke, period, depth)
-    kd = wavenumber(period, depth, g, iterations) * depth
+    # Beyond kd = 20 (deep water, e2 = -H^2 / (32 d) to 1e-17) the hyperbolic functions would
+    # overflow in float32; the clip keeps them finite.
+    kd = xp.minimum(wavenumber(period, depth, g, iterations) * depth, 20.0)
     m1 = biesel_piston(kd)
     height = m1 * stroke
     return height**2 / (32.0 * depth) * (3.0 * xp.cosh(kd) / xp.sinh(kd) ** 3 - 2.0 / m1)

@@ -116,9 +116,18 @@ def test_second_order_members_move_with_their_own_madsen_term():
         expected = jax.vmap(lambda s, p=params: sphjax.paddle_motion(p, s, law)[0])(t)
         member = ds["paddle_x"].sel(period=period, stroke=0.04).values
         np.testing.assert_allclose(member, expected, rtol=1e-9, atol=1e-12)
+    assert ds.attrs["max_period_s"] == 2.0
     # Madsen's term is not negligible for the longer period: first order would differ.
     first = jax.vmap(lambda s: sphjax.paddle_motion(params, s)[0])(ds.time.values)
     assert np.max(np.abs(np.asarray(first) - member)) > 3e-5  # 0.3 s, inside the ramp
+
+
+def test_second_order_member_beyond_the_tank_is_refused():
+    """A member whose excursion S0/2 + |e2| reaches the far wall is refused before the run,
+    though S0/2 alone fits (0.5 m tank, S0 = 0.2 m, T = 20 s: e2 = 0.417 m)."""
+    case = _case({"tank.length": 0.5, "gauges.x": [0.3], "probes.points": [], "wavemaker.order": 2})
+    with pytest.raises(ValueError, match=r"stroke = 0.2 at period = 20.0 s: .* S0 / 2 \+ \|e2\|"):
+        sweep(case, period=[2.0, 20.0], stroke=[0.2])
 
 
 def test_overflowing_list_is_reallocated_for_the_batch_and_matches(local):

@@ -119,17 +119,26 @@ def test_piston_elevation_of_a_later_window_is_the_same_record():
 
 def test_madsen_second_order_tends_to_the_long_wave_flux_stroke():
     """In shallow water Madsen's e2 carries the flux of the bound second harmonic,
-    3 H^2 / (32 k^3 d^4) (the bound wave 3 H^2 / (16 k^2 d^3) at speed sqrt(g d))."""
-    for period in (20.0, 40.0):
+    3 H^2 / (32 k^3 d^4) (the bound wave 3 H^2 / (16 k^2 d^3) at speed sqrt(g d)); its
+    -2/m1 term is the next order, e2 / limit - 1 = -(2/3) (kd)^2 (with 3 cosh / sinh^3 =
+    3 / (kd)^3 (1 + O(kd^4)) and m1 = kd (1 + O(kd^2))): both to 1 %."""
+    for period in (40.0, 80.0):
         depth, height = 0.2, 0.001
         k = sphjax.wavenumber(period, depth)
         stroke = sphjax.piston_stroke(height, period, depth)
         e2 = sphjax.madsen_second_order(stroke, period, depth)
-        assert e2 == pytest.approx(3 * height**2 / (32 * k**3 * depth**4), rel=2e-3)
+        limit = 3 * height**2 / (32 * k**3 * depth**4)
+        assert e2 == pytest.approx(limit, rel=1e-2)
+        assert (e2 / limit - 1.0) / (k * depth) ** 2 == pytest.approx(-2.0 / 3.0, rel=1e-2)
     # Quadratic in the stroke, and small at kd ~ 1, where the two terms nearly cancel.
     e2 = sphjax.madsen_second_order(0.04, 1.0, 0.2)
     assert sphjax.madsen_second_order(0.08, 1.0, 0.2) == pytest.approx(4 * e2, rel=1e-12)
     assert abs(e2) < 0.01 * 0.02
+    # Deep water (kd = 64, where sinh^2 overflows float32): finite, -H^2 / (32 d) with H = 2 S0.
+    import jax.numpy as jnp
+
+    deep = sphjax.madsen_second_order(jnp.float32(0.01), jnp.float32(0.25), jnp.float32(1.0))
+    assert float(deep) == pytest.approx(-(0.02**2) / 32, rel=1e-4)
 
 
 def test_madsen_second_order_is_differentiable():
