@@ -320,6 +320,10 @@ def _whole_spacings(extent: float, dp: float) -> bool:
     return n >= 1 and abs(n * dp - extent) <= 1e-6 * extent
 
 
+# Entries that ``Case.to_dict(resolved=True)`` derives from the wavemaker's keys.
+RESOLVED_WAVEMAKER_KEYS = ("resolved_stroke", "resolved_second_order_amplitude")
+
+
 @dataclasses.dataclass(frozen=True)
 class Wavemaker(_Section):
     """Wavemaker at the left end of the tank (x = 0 at rest).
@@ -646,15 +650,19 @@ class Case:
     def to_dict(self, resolved: bool = True) -> dict[str, Any]:
         """Every field, defaults included, as plain dicts/lists (None for unset options).
 
-        With ``resolved``, ``wavemaker.resolved_stroke`` [m] is added; use ``resolved=False``
-        for a mapping that :meth:`from_dict` accepts back.
+        With ``resolved``, ``wavemaker.resolved_stroke`` [m] is added, and with
+        ``wavemaker.order = 2`` also ``wavemaker.resolved_second_order_amplitude`` (Madsen's
+        e2 [m]); use ``resolved=False`` for a mapping that :meth:`from_dict` accepts back.
         """
         out: dict[str, Any] = {"name": self.name}
         out.update({k: getattr(self, k)._to_dict() for k in self.SECTIONS})
         if resolved:
-            out["wavemaker"]["resolved_stroke"] = self.wavemaker.resolved_stroke(
-                self.tank.depth, self.solver.gravity
-            )
+            wm, depth, g = self.wavemaker, self.tank.depth, self.solver.gravity
+            stroke = wm.resolved_stroke(depth, g)
+            out["wavemaker"]["resolved_stroke"] = stroke
+            if wm.order == 2:
+                e2 = float(madsen_second_order(stroke, wm.period, depth, g))
+                out["wavemaker"]["resolved_second_order_amplitude"] = e2
         return out
 
     @classmethod
@@ -663,7 +671,8 @@ class Case:
         ``configuration`` stored in a run's Dataset: the derived entries are dropped and the
         rest validated as by :meth:`from_dict` (keys added since take their defaults)."""
         data = {k: dict(v) if isinstance(v, Mapping) else v for k, v in data.items()}
-        data.get("wavemaker", {}).pop("resolved_stroke", None)
+        for key in RESOLVED_WAVEMAKER_KEYS:
+            data.get("wavemaker", {}).pop(key, None)
         return cls.from_dict(data)
 
     def to_json(self, resolved: bool = True, indent: int | None = 2) -> str:

@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 
 from ._analysis import steady_height
-from ._config import Case, load_case
+from ._config import RESOLVED_WAVEMAKER_KEYS, Case, load_case
 from ._driver import ChunkLoop, run_chunks
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import MEMBER_AXIS, capacity, did_overflow
@@ -514,9 +514,9 @@ def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> 
             {"units": "m", "long_name": "full piston stroke"},
         )
     # The configuration is the base case; each member replaces the swept keys with its
-    # coordinates (the resolved stroke of the base case is none of theirs: it is dropped).
+    # coordinates (the resolved stroke and e2 of the base case are none of theirs: dropped).
     swept = ["wavemaker.period", f"wavemaker.{name}"]
-    wavemaker = {k: v for k, v in config["wavemaker"].items() if k != "resolved_stroke"}
+    wavemaker = {k: v for k, v in config["wavemaker"].items() if k not in RESOLVED_WAVEMAKER_KEYS}
     base = {**config, "wavemaker": wavemaker}
     attrs = {
         "title": f"sphjax wave-flume sweep: {case.name}",

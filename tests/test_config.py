@@ -20,7 +20,7 @@ from sphjax._config import (
     load_case,
     parse_set_arguments,
 )
-from sphjax._theory import piston_stroke
+from sphjax._theory import madsen_second_order, piston_stroke
 
 FULL_TOML = """
 name = "flume"
@@ -327,6 +327,15 @@ def test_options_not_allowed_with_kind_none(key, value):
 @pytest.mark.parametrize("order", [0, 3])
 def test_wavemaker_order_is_one_or_two(order):
     raises(with_section(PISTON, "wavemaker", order=order), f"wavemaker.order = {order}: must be")
+
+
+def test_resolved_configuration_records_madsens_amplitude():
+    case = Case.from_dict(with_section(PISTON, "wavemaker", order=2))
+    wm = case.to_dict()["wavemaker"]
+    expected = madsen_second_order(wm["resolved_stroke"], wm["period"], case.tank.depth)
+    assert wm["resolved_second_order_amplitude"] == pytest.approx(float(expected), rel=1e-12)
+    assert Case.from_resolved(case.to_dict()) == case
+    assert "resolved_second_order_amplitude" not in Case.from_dict(PISTON).to_dict()["wavemaker"]
 
 
 def test_wavemaker_order_must_be_an_integer():

@@ -117,6 +117,9 @@ def test_second_order_members_move_with_their_own_madsen_term():
         member = ds["paddle_x"].sel(period=period, stroke=0.04).values
         np.testing.assert_allclose(member, expected, rtol=1e-9, atol=1e-12)
     assert ds.attrs["max_period_s"] == 2.0
+    assert (
+        "resolved_second_order_amplitude" not in json.loads(ds.attrs["configuration"])["wavemaker"]
+    )
     # Madsen's term is not negligible for the longer period: first order would differ.
     first = jax.vmap(lambda s: sphjax.paddle_motion(params, s)[0])(ds.time.values)
     assert np.max(np.abs(np.asarray(first) - member)) > 3e-5  # 0.3 s, inside the ramp
