@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from sphjax._geometry import bed_elevation
-from sphjax._theory import GRAVITY, madsen_second_order, piston_stroke
+from sphjax._theory import GRAVITY, madsen_second_order, paddle_excursion, piston_stroke
 
 __all__ = [
     "Case",
@@ -600,11 +600,10 @@ class Case:
                 )
                 raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
         stroke = wavemaker.resolved_stroke(depth, self.solver.gravity)
-        excursion, what = stroke / 2, "S0 / 2"
-        if wavemaker.order == 2 and math.isfinite(stroke):
-            g = self.solver.gravity
-            excursion += abs(float(madsen_second_order(stroke, wavemaker.period, depth, g)))
-            what = "S0 / 2 + |e2|"
+        excursion = float(
+            paddle_excursion(stroke, wavemaker.period, depth, wavemaker.order, self.solver.gravity)
+        )
+        what = "S0 / 2 + |e2|" if wavemaker.order == 2 else "S0 / 2"
         if not math.isfinite(excursion) or excursion >= tank.length:
             key = "stroke" if wavemaker.stroke is not None else "height"
             rule = (

@@ -25,7 +25,7 @@ from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_se
 from ._observe import make_observer
 from ._parallel import resolve_row_devices
 from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
-from ._theory import madsen_second_order
+from ._theory import paddle_excursion
 from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
 
 
@@ -111,12 +111,13 @@ def prepare(
     stroke = float(params.stroke) if max_stroke is None else max_stroke
     period = float(params.period) if min_period is None else min_period
     law = paddle_law(case)
-    second = 0.0  # the largest amplitude of Madsen's term [m] at the largest stroke, if any
-    if law.order == 2:
+    excursion = 0.5 * stroke  # the paddle's largest excursion [m] at the largest stroke
+    if law.order == 2:  # Madsen's term is largest at some period the run uses
         longest = float(params.period) if max_period is None else max_period
         lo, hi = sorted((min(period, float(params.period)), max(longest, float(params.period))))
-        e2 = madsen_second_order(stroke, np.linspace(lo, hi, 33), law.depth, law.gravity)
-        second = float(np.max(np.abs(e2)))
+        periods = np.linspace(lo, hi, 33)
+        excursion = float(np.max(paddle_excursion(stroke, periods, law.depth, 2, law.gravity)))
+    second = excursion - 0.5 * stroke  # the amplitude of Madsen's term, if any [m]
     paddle_speed = (0.5 * stroke + 2.0 * second) * 2 * math.pi / period
     dt_bound = stable_time_step(const, case.solver.cfl, max_speed=paddle_speed)
     steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))
@@ -125,7 +126,7 @@ def prepare(
     skin = case.solver.neighbor_skin * const.h
     layout = build_layout(
         case,
-        max_excursion=0.5 * stroke + second,
+        max_excursion=excursion,
         rho0=const.rho0,
         gravity=const.gravity,
         b=const.b,

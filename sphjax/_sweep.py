@@ -40,7 +40,7 @@ from ._neighbors import MEMBER_AXIS, capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
 from ._physics import resolve_pair_block
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
-from ._theory import madsen_second_order, piston_stroke
+from ._theory import paddle_excursion, piston_stroke
 from ._wavemaker import WavemakerParams
 
 __all__ = ["sweep"]
@@ -109,10 +109,9 @@ def _members(case: Case, period, stroke, height):
         strokes = _positive_list("stroke", stroke, "m")
         grid = np.array([[s for s in strokes] for _ in periods])
         name, values = "stroke", strokes
-    excursion, what = grid / 2, "S0 / 2"
-    if wm.order == 2:  # Madsen's term of each member's own stroke and period
-        e2 = madsen_second_order(grid, np.asarray(periods, float)[:, None], depth, g)
-        excursion, what = excursion + np.abs(e2), "S0 / 2 + |e2|"
+    # With Madsen's term of each member's own stroke and period for a second-order paddle.
+    excursion = paddle_excursion(grid, np.asarray(periods, float)[:, None], depth, wm.order, g)
+    what = "S0 / 2 + |e2|" if wm.order == 2 else "S0 / 2"
     bad = ~np.isfinite(excursion) | (excursion >= case.tank.length)
     if bad.any():
         i, j = map(int, np.argwhere(bad)[0])
@@ -463,7 +462,9 @@ def _member_height(config: dict, times, eta, period: float, gauge_x: float) -> f
         return float("nan")
 
 
-def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> xr.Dataset:
+def _dataset(
+    case, periods, name, values, grid, run, max_stroke, min_period, max_period
+) -> xr.Dataset:
     n_p, n_s = len(periods), len(values)
     times, recs, facts = run["times"], run["records"], run["facts"]
     lead = ("period", name)
@@ -525,7 +526,7 @@ def _dataset(case, periods, name, values, grid, run, max_stroke, min_period) -> 
         **{k: _attr(v) for k, v in facts.items()},
         "max_stroke_m": max_stroke,
         "min_period_s": min_period,
-        "max_period_s": max(float(p) for p in periods),
+        "max_period_s": max_period,
         "Conventions": "CF-1.8",
     }
     return xr.Dataset(data_vars, coords, attrs)
@@ -630,7 +631,7 @@ def sweep(
         )
     run["facts"]["wall_time_s"] = time.perf_counter() - wall0
     run["facts"]["scheduler"] = scheduler or "local"
-    ds = _dataset(case, periods, name, values, grid, run, max_stroke, min_period)
+    ds = _dataset(case, periods, name, values, grid, run, max_stroke, min_period, max_period)
     facts = run["facts"]
     if facts["status"] == "failed":
         raise SimulationError(facts["status_reason"], ds)

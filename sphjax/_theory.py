@@ -114,6 +114,16 @@ def madsen_second_order(stroke, period, depth, g: float = GRAVITY, iterations: i
     return height**2 / (32.0 * depth) * (3.0 * xp.cosh(kd) / xp.sinh(kd) ** 3 - 2.0 / m1)
 
 
+def paddle_excursion(stroke, period, depth, order: int = 1, g: float = GRAVITY):
+    """Largest paddle displacement |x_p - x0| [m] once the ramp is over: S0/2, plus |e2|
+    (``madsen_second_order``) for the second-order motion (``order = 2``). Broadcasts over
+    arrays of strokes S0 [m] and periods T [s]; depth d [m]."""
+    half = 0.5 * _xp(stroke).asarray(stroke)
+    if order == 1:
+        return half
+    return half + abs(madsen_second_order(stroke, period, depth, g))
+
+
 def piston_elevation(
     stroke: float,
     period: float,
