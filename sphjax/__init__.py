@@ -45,6 +45,7 @@ from ._theory import (
     piston_elevation,
     piston_height,
     piston_stroke,
+    stokes_second_harmonic,
     wavelength,
     wavenumber,
 )
@@ -90,6 +91,7 @@ __all__ = [
     "piston_elevation",
     "piston_height",
     "piston_stroke",
+    "stokes_second_harmonic",
     "run",
     "steady_window",
     "window_shortfall",

@@ -114,6 +114,24 @@ def madsen_second_order(stroke, period, depth, g: float = GRAVITY, iterations: i
     return height**2 / (32.0 * depth) * (3.0 * xp.cosh(kd) / xp.sinh(kd) ** 3 - 2.0 / m1)
 
 
+def stokes_second_harmonic(height, period, depth, g: float = GRAVITY, iterations: int = 40):
+    """Amplitude [m] of the bound second harmonic of a Stokes second-order wave of first-
+    harmonic height H = ``height`` [m], period T [s] in depth d [m]:
+
+        a2 = (k H^2 / 16) cosh(kd) (2 + cosh(2 kd)) / sinh(kd)^3
+
+    (Stokes second-order theory, e.g. Dean & Dalrymple 1991). Deep water: k H^2 / 8
+    (= k a^2 / 2, a = H/2); shallow water: 3 H^2 / (16 k^2 d^3). It travels locked to the
+    first harmonic; a free second harmonic is any other part of the gauge's second harmonic.
+    Differentiable.
+    """
+    xp = _xp(height, period, depth)
+    k = wavenumber(period, depth, g, iterations)
+    # Beyond kd = 20 the depth factor is 2 to 1e-17; the clip keeps float32 finite.
+    kd = xp.minimum(k * depth, 20.0)
+    return k * height**2 / 16.0 * xp.cosh(kd) * (2.0 + xp.cosh(2.0 * kd)) / xp.sinh(kd) ** 3
+
+
 def paddle_excursion(stroke, period, depth, order: int = 1, g: float = GRAVITY):
     """Largest paddle displacement |x_p - x0| [m] once the ramp is over: S0/2, plus |e2|
     (``madsen_second_order``) for the second-order motion (``order = 2``). Broadcasts over

@@ -141,6 +141,25 @@ def test_madsen_second_order_tends_to_the_long_wave_flux_stroke():
     assert float(deep) == pytest.approx(-(0.02**2) / 32, rel=1e-4)
 
 
+def test_stokes_second_harmonic_has_its_deep_and_shallow_water_limits():
+    """a2 = (k H^2 / 16) cosh kd (2 + cosh 2kd) / sinh^3 kd tends to k H^2 / 8 in deep water
+    (Stokes' k a^2 / 2) and to 3 H^2 / (16 k^2 d^3) in shallow water, both to 1e-3 (the
+    shallow correction is O(kd^2)); it is quadratic in H, finite in float32 at kd = 64."""
+    import jax.numpy as jnp
+
+    height = 0.01
+    k_deep = sphjax.wavenumber(0.5, 2.0)  # kd = 32
+    deep = sphjax.stokes_second_harmonic(height, 0.5, 2.0)
+    assert deep == pytest.approx(k_deep * height**2 / 8, rel=1e-3)
+    k_long = sphjax.wavenumber(60.0, 0.2)  # kd = 0.0075
+    shallow = sphjax.stokes_second_harmonic(height, 60.0, 0.2)
+    assert shallow == pytest.approx(3 * height**2 / (16 * k_long**2 * 0.2**3), rel=1e-3)
+    mid = sphjax.stokes_second_harmonic(height, 1.0, 0.2)
+    assert sphjax.stokes_second_harmonic(2 * height, 1.0, 0.2) == pytest.approx(4 * mid, rel=1e-12)
+    f32 = sphjax.stokes_second_harmonic(jnp.float32(0.01), jnp.float32(0.25), jnp.float32(1.0))
+    assert float(f32) == pytest.approx(float(sphjax.wavenumber(0.25, 1.0)) * 1e-4 / 8, rel=1e-4)
+
+
 def test_madsen_second_order_is_differentiable():
     import jax
 

@@ -170,9 +170,7 @@ def test_second_order_paddle_makes_the_stokes_bound_harmonic_without_the_free_on
 
     period, height, depth = 1.5, 0.05, 0.2
     gauges = np.arange(0.5, 4.01, 0.5)
-    k = float(sphjax.wavenumber(period, depth))
-    kd = k * depth
-    bound_factor = k / 4 * math.cosh(kd) * (2 + math.cosh(2 * kd)) / math.sinh(kd) ** 3
+    bound_factor = float(sphjax.stokes_second_harmonic(1.0, period, depth)) * 4  # a2 / a1^2
     ratios = {}
     for order in (1, 2):
         case = sphjax.Case.from_dict(
@@ -194,6 +192,6 @@ def test_second_order_paddle_makes_the_stokes_bound_harmonic_without_the_free_on
             y = ds.eta.values[sel, g]
             a1 = first_harmonic(t[sel], y, period)[0]
             a2 = first_harmonic(t[sel], y, period / 2)[0]
-            ratios[order].append(a2 / (bound_factor * a1**2))  # a2 bound = k a1^2/4 (...)
+            ratios[order].append(a2 / (bound_factor * a1**2))  # the bound a2 of height 2 a1
     assert np.all(np.abs(np.array(ratios[2]) - 1.0) < 0.15), ratios[2]
     assert max(ratios[1]) - min(ratios[1]) > 0.8, ratios[1]

@@ -32,13 +32,6 @@ PERIOD, HEIGHT, DEPTH, LENGTH, T_END = 1.5, 0.05, 0.2, 10.0, 13.5
 GAUGES = tuple(np.round(np.arange(0.5, 4.01, 0.25), 3))
 
 
-def bound_second_harmonic(height, period, depth):
-    """Stokes second-order bound amplitude [m]: (k H^2 / 16) cosh kd (2 + cosh 2kd) / sinh^3 kd."""
-    k = float(sphjax.wavenumber(period, depth))
-    kd = k * depth
-    return k * height**2 / 16 * math.cosh(kd) * (2 + math.cosh(2 * kd)) / math.sinh(kd) ** 3
-
-
 def run_order(order: int, dp: float) -> dict:
     case = sphjax.Case.from_dict(
         {
@@ -53,7 +46,7 @@ def run_order(order: int, dp: float) -> dict:
     t0 = time.time()
     result, ds = run_case(case)
     config, times = case.to_dict(), ds.time.values
-    a2_bound = bound_second_harmonic(HEIGHT, PERIOD, DEPTH)
+    a2_bound = float(sphjax.stokes_second_harmonic(HEIGHT, PERIOD, DEPTH))
     h1, a2, windows = [], [], []
     for g, x in enumerate(ds.gauge_x.values):
         lo, hi = steady_window(config, float(x))
