@@ -243,8 +243,34 @@ def _snapshot(setup: Setup, state: SPHState) -> dict:
     }
 
 
-def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool | None = None):
-    """Run ``setup`` forward; returns a ``RunResult`` (``facts['complete']`` tells if it ended)."""
+def _set_fluid_velocity(setup: Setup, state: SPHState, nbrs, params, velocity) -> SPHState:
+    """``state`` with the fluid particles' velocity set to ``velocity`` (n_fluid, 2) [m/s]
+    and its cached rates recomputed (the Verlet scheme's previous level too)."""
+    n_fluid = setup.layout.n_fluid
+    velocity = np.asarray(velocity, float)
+    if velocity.shape != (n_fluid, 2) or not np.all(np.isfinite(velocity)):
+        raise ValueError(
+            f"initial_velocity: expected a finite (n_fluid, 2) = ({n_fluid}, 2) array [m/s], "
+            f"got shape {velocity.shape}"
+        )
+    full = state.velocity.at[:n_fluid].set(jnp.asarray(velocity, setup.dtype))
+    previous = None if state.previous is None else (full, state.previous[1])
+    state = state.replace(velocity=full, previous=previous)
+    return jax.jit(setup.refresh_fn)(state, nbrs, params)
+
+
+def simulate(
+    setup: Setup,
+    params: WavemakerParams | None = None,
+    progress: bool | None = None,
+    initial_velocity=None,
+):
+    """Run ``setup`` forward; returns a ``RunResult`` (``facts['complete']`` tells if it ended).
+
+    initial_velocity: (n_fluid, 2) velocity [m/s] of the fluid particles at t = 0, in the
+    layout's order (``setup.layout.position[:n_fluid]``); default rest. The density stays
+    hydrostatic and the cached rates are recomputed for the moving state.
+    """
     case = setup.case
     params = setup.params if params is None else params
     progress = case.run.progress if progress is None else progress
@@ -258,6 +284,8 @@ def simulate(setup: Setup, params: WavemakerParams | None = None, progress: bool
         nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
         setup.cache["initial_neighbors"] = nbrs
     state = jax.jit(setup.init_fn)(nbrs, params)
+    if initial_velocity is not None:
+        state = _set_fluid_velocity(setup, state, nbrs, params, initial_velocity)
     # Jitted: evaluated op by op, the first record cost more than compiling it (4.0 s against
     # 0.8 s for the tiny flume on the 2-core machine).
     observe0 = setup.cache.setdefault("observe", jax.jit(setup.observe))

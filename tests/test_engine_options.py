@@ -1,5 +1,6 @@
 """Geometry with a beach, solver options (cubic kernel, Shepard filter, XSPH, laminar
-viscosity, particle shifting), particle snapshots, and blow-up reporting."""
+viscosity, particle shifting), particle snapshots, blow-up reporting, and runs started from a
+given velocity field."""
 
 import math
 
@@ -315,3 +316,35 @@ def test_parked_particles_and_wall_pairs_do_not_interact():
     other_walls = ~fluid
     other_walls[30] = False
     np.testing.assert_array_equal(moved[1][other_walls], full[1][other_walls])
+
+
+def test_a_run_started_from_a_standing_wave_velocity_field_follows_linear_theory():
+    """``simulate(..., initial_velocity=...)``: a closed tank one wavelength long (0.88 m,
+    d = 0.2 m, dp = 0.02 m) starts flat with linear theory's velocity field for
+    eta = a cos kx sin(sigma t), a = 0.02 m. The first record's kinetic energy is
+    rho g a^2 L / 4 to 1 % (measured 0.9997); over the first quarter period the antinode
+    rises as -a sin(sigma t) to 12 % (measured 0.905-0.962 of it, the coarse gauge's
+    shortfall) and the node stays within 0.05 a (measured 0.023 a). A wrong shape is refused."""
+    length, depth, a = 0.88, 0.2, 0.02
+    k = 2 * math.pi / length
+    sigma = math.sqrt(9.81 * k * math.tanh(k * depth))
+    case = _case(
+        tank={"length": length},
+        gauges={"x": [length / 2, length / 4]},
+        probes={"points": []},
+        run={"t_end": 0.2},
+    )
+    setup = prepare(case)
+    x, z = setup.layout.position[: setup.layout.n_fluid].T
+    scale = a * sigma / math.sinh(k * depth)
+    u = -scale * np.cosh(k * (z + depth)) * np.sin(k * x)
+    w = scale * np.sinh(k * (z + depth)) * np.cos(k * x)
+    result = simulate(setup, initial_velocity=np.stack([u, w], axis=1))
+    assert result.facts["complete"]
+    ke0 = result.records["kinetic_energy"][0]
+    assert ke0 == pytest.approx(1000.0 * 9.81 * a**2 * length / 4, rel=0.01)
+    t, eta = result.times[1:], result.records["eta"][1:]
+    np.testing.assert_allclose(eta[:, 0] / (-a * np.sin(sigma * t)), 1.0, atol=0.12)
+    assert np.max(np.abs(eta[:, 1])) < 0.05 * a
+    with pytest.raises(ValueError, match=r"initial_velocity: expected a finite \(n_fluid, 2\)"):
+        simulate(setup, initial_velocity=np.zeros((3, 2)))

@@ -46,17 +46,12 @@ import dataclasses
 import json
 import math
 import sys
-import time
 
-import jax
-import jax.numpy as jnp
 import numpy as np
 from wave_damping_study import VARIANTS as DAMPING_VARIANTS
 
 import sphjax
-from sphjax._integrator import STATUS_MESSAGES
-from sphjax._neighbors import did_overflow
-from sphjax._simulate import make_chunk, prepare
+from sphjax._simulate import prepare, simulate
 
 PERIOD, DEPTH, ALPHA = 0.8, 0.2, 0.003
 VARIANTS = {
@@ -120,36 +115,17 @@ def initial_velocity(position, wave: StandingWave):
 
 
 def run_standing_wave(case, wave: StandingWave):
-    """(times [s], records, facts) of the standing wave: the engine's own step and observer,
-    from the initial velocity field instead of rest."""
+    """(times [s], records, facts) of the standing wave: the engine's own run, from the
+    initial velocity field instead of rest."""
     setup = prepare(case)
-    params, n_fluid = setup.params, setup.layout.n_fluid
-    nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
-    state = jax.jit(setup.init_fn)(nbrs, params)
-    vel = np.zeros_like(setup.layout.position)
-    vel[:n_fluid] = initial_velocity(setup.layout.position[:n_fluid], wave)
-    state = state.replace(velocity=jnp.asarray(vel, setup.dtype))
-    state = jax.jit(setup.refresh_fn)(state, nbrs, params)  # rates of the moving state
-    first = jax.jit(setup.observe)(state, params, 0.0)
-    records = [jax.tree.map(lambda a: np.asarray(a)[None], first)]
-    chunk = make_chunk(setup, RECORDS_PER_PERIOD)
-    t0 = time.perf_counter()
-    for _ in range(setup.n_outputs // RECORDS_PER_PERIOD):
-        new_state, new_nbrs, obs = chunk(state, nbrs, params)
-        if bool(did_overflow(new_nbrs)):
-            raise RuntimeError("neighbour list overflowed: raise solver.neighbor_capacity")
-        state, nbrs = new_state, new_nbrs
-        records.append(jax.tree.map(np.asarray, obs))
-        if int(state.status) != 0:
-            reason = STATUS_MESSAGES[int(state.status)]
-            raise RuntimeError(f"blow-up at t = {int(state.fail_step) * setup.dt:.3f} s: {reason}")
-    wall = time.perf_counter() - t0
-    recs = {k: np.concatenate([r[k] for r in records]) for k in records[0]}
-    times = np.arange(len(recs["eta"])) * setup.steps_per_output * setup.dt
-    steps = (len(times) - 1) * setup.steps_per_output
-    facts = {"n": setup.layout.n_particles, "steps": steps, "wall": round(wall),
-             "const": setup.const}  # fmt: skip
-    return times, recs, facts
+    fluid = setup.layout.position[: setup.layout.n_fluid]
+    result = simulate(setup, initial_velocity=initial_velocity(fluid, wave))
+    facts = result.facts
+    if not facts["complete"]:
+        raise RuntimeError(f"{case.name}: {facts['status_reason']}")
+    summary = {"n": facts["n_particles"], "steps": facts["n_steps"],
+               "wall": round(facts["wall_time_s"]), "const": setup.const}  # fmt: skip
+    return result.times, result.records, summary
 
 
 def cycles(times, eta):
