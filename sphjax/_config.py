@@ -35,7 +35,13 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from sphjax._geometry import bed_elevation
-from sphjax._theory import GRAVITY, madsen_second_order, paddle_excursion, piston_stroke
+from sphjax._theory import (
+    EXCURSION_TERMS,
+    GRAVITY,
+    madsen_second_order,
+    paddle_excursion,
+    piston_stroke,
+)
 
 __all__ = [
     "Case",
@@ -603,7 +609,7 @@ class Case:
         excursion = float(
             paddle_excursion(stroke, wavemaker.period, depth, wavemaker.order, self.solver.gravity)
         )
-        what = "S0 / 2 + |e2|" if wavemaker.order == 2 else "S0 / 2"
+        what = EXCURSION_TERMS[wavemaker.order]
         if not math.isfinite(excursion) or excursion >= tank.length:
             key = "stroke" if wavemaker.stroke is not None else "height"
             rule = (

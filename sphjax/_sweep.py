@@ -40,7 +40,7 @@ from ._neighbors import MEMBER_AXIS, capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
 from ._physics import resolve_pair_block
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
-from ._theory import paddle_excursion, piston_stroke
+from ._theory import EXCURSION_TERMS, paddle_excursion, piston_stroke
 from ._wavemaker import WavemakerParams
 
 __all__ = ["sweep"]
@@ -111,7 +111,7 @@ def _members(case: Case, period, stroke, height):
         name, values = "stroke", strokes
     # With Madsen's term of each member's own stroke and period for a second-order paddle.
     excursion = paddle_excursion(grid, np.asarray(periods, float)[:, None], depth, wm.order, g)
-    what = "S0 / 2 + |e2|" if wm.order == 2 else "S0 / 2"
+    what = EXCURSION_TERMS[wm.order]
     bad = ~np.isfinite(excursion) | (excursion >= case.tank.length)
     if bad.any():
         i, j = map(int, np.argwhere(bad)[0])

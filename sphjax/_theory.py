@@ -132,6 +132,10 @@ def stokes_second_harmonic(height, period, depth, g: float = GRAVITY, iterations
     return k * height**2 / 16.0 * xp.cosh(kd) * (2.0 + xp.cosh(2.0 * kd)) / xp.sinh(kd) ** 3
 
 
+# What ``paddle_excursion`` adds up, by motion order (for messages).
+EXCURSION_TERMS = {1: "S0 / 2", 2: "S0 / 2 + |e2|"}
+
+
 def paddle_excursion(stroke, period, depth, order: int = 1, g: float = GRAVITY):
     """Largest paddle displacement |x_p - x0| [m] once the ramp is over: S0/2, plus |e2|
     (``madsen_second_order``) for the second-order motion (``order = 2``). Broadcasts over
