@@ -28,7 +28,7 @@ from ._config import (
     load_case,
     parse_set_arguments,
 )
-from ._kernels import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel
+from ._kernel import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel, register_kernel
 from ._output import configuration, write_netcdf
 from ._rollout import NeighborOverflowError, Rollout, make_rollout
 from ._simulate import SimulationError
@@ -91,6 +91,7 @@ __all__ = [
     "piston_elevation",
     "piston_height",
     "piston_stroke",
+    "register_kernel",
     "stokes_second_harmonic",
     "run",
     "steady_window",

@@ -28,7 +28,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._geometry import FLUID, PADDLE, Layout
-from ._kernels import wendland_1d
+from ._kernel import wendland_1d
 from ._physics import SPHConstants, pair_acceleration, pressure, specific_elastic_energy
 from ._wavemaker import FIRST_ORDER, PaddleLaw, paddle_motion
 

@@ -13,7 +13,7 @@ from functools import partial
 import jax
 import jax.numpy as jnp
 
-from ._kernels import Kernel
+from ._kernel import Kernel
 from ._parallel import row_sharded
 
 
@@ -355,7 +355,7 @@ def make_hydrostatic_density(const: SPHConstants):
 
 def constants_from_case(case) -> SPHConstants:
     """SPH constants resolved from a case's [solver] and [tank] sections."""
-    from ._kernels import get_kernel
+    from ._kernel import get_kernel
 
     s = case.solver
     return SPHConstants(

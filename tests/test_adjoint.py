@@ -82,7 +82,7 @@ def _cotangents(rates_fn, const, data, hydro):
     ids=["default", "no-hydro", "laminar+xsph", "bare", "cubic", "c4", "gamma1"],
 )
 def test_pair_symmetric_rule_equals_jax_rule(disordered, options, hydro):
-    from sphjax._kernels import get_kernel
+    from sphjax._kernel import get_kernel
 
     const = disordered[0].const
     if "kernel" in options:

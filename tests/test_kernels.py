@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sphjax import KERNELS
-from sphjax._kernels import wendland_1d
+from sphjax._kernel import wendland_1d
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))
