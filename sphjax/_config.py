@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from sphjax._geometry import bed_elevation
+from sphjax._kernel import KERNELS, get_kernel
 from sphjax._theory import (
     EXCURSION_TERMS,
     GRAVITY,
@@ -173,6 +174,21 @@ def _interval(
 
 def _one_of(*choices: str) -> _Check:
     return _Check(lambda v: v in choices, "one of " + ", ".join(repr(c) for c in choices))
+
+
+class _Registered:
+    """Like ``_one_of``, but the names are those of ``registry`` when a value is checked, so an
+    option registered after this module was imported is accepted (and listed)."""
+
+    def __init__(self, registry: Mapping[str, Any]):
+        self._registry = registry
+
+    def test(self, v: Any) -> bool:
+        return v in self._registry
+
+    @property
+    def text(self) -> str:
+        return "one of " + ", ".join(repr(c) for c in self._registry)
 
 
 def _auto_or(check: _Check) -> _Check:
@@ -456,8 +472,9 @@ class Solver(_Section):
     """Weakly-compressible SPH solver settings (all optional).
 
     Attributes:
-        kernel: smoothing kernel, "wendland" (Wendland C2), "wendland_c4" (Wendland C4) or
-            "cubic" (cubic spline); all have support 2h.
+        kernel: smoothing kernel, a name in ``sphjax.KERNELS``: "wendland" (Wendland C2),
+            "wendland_c4" (Wendland C4) or "cubic" (cubic spline), all with support 2h; see
+            ``sphjax._kernel``.
         h_factor: smoothing length over particle spacing h / dp [-], in [1, 2.5]. Default 1.6:
             at H/dp = 2 waves lose ~3 % of their height per wavelength, against ~10 % at 1.3.
         sound_speed_coefficient: c0 = coefficient * sqrt(g * depth) [-], in [3, 100].
@@ -501,7 +518,7 @@ class Solver(_Section):
     """
 
     SECTION: ClassVar[str] = "solver"
-    kernel: str = _field("str", "wendland", _one_of("wendland", "wendland_c4", "cubic"))
+    kernel: str = _field("str", "wendland", _Registered(KERNELS))
     h_factor: float = _field("float", 1.6, _interval(1.0, 2.5))
     sound_speed_coefficient: float = _field("float", 10.0, _interval(3.0, 100.0))
     cfl: float = _field("float", 0.2, _interval(0.0, 0.5, lo_open=True))
@@ -595,14 +612,17 @@ class Case:
             rule = f"must be > tank.depth = {depth:g} [m] (the paddle must pierce the surface)"
             raise _fail("wavemaker.paddle_height", wavemaker.paddle_height, rule)
         if self.solver.boundary == "adami":
-            # The first fluid particle sits dp/2 from a wall face; its kernel (support 2h)
-            # must find boundary particles all the way, or the fluid leaks through the wall.
-            need = math.ceil(2.0 * self.solver.h_factor - 0.5 - 1e-9)
+            # The first fluid particle sits dp/2 from a wall face; its kernel's support must
+            # find boundary particles all the way, or the fluid leaks through the wall.
+            kernel = get_kernel(self.solver.kernel)
+            reach = kernel.support * self.solver.h_factor  # [dp]
+            need = math.ceil(reach - 0.5 - 1e-9)
             if tank.boundary_layers < need:
                 rule = (
-                    f"solver.boundary = 'adami' needs >= {need} layers at solver.h_factor = "
-                    f"{self.solver.h_factor:g}, so that the walls fill the kernel support "
-                    f"(2 h = {2 * self.solver.h_factor:g} dp) of the fluid next to them"
+                    f"solver.boundary = 'adami' needs >= {need} layers with solver.kernel = "
+                    f"{kernel.name!r} at solver.h_factor = {self.solver.h_factor:g}, so that "
+                    f"the walls fill the kernel support ({kernel.support:g} h = {reach:g} dp) "
+                    "of the fluid next to them (or lower solver.h_factor)"
                 )
                 raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
         stroke = wavemaker.resolved_stroke(depth, self.solver.gravity)
