@@ -473,8 +473,8 @@ class Solver(_Section):
 
     Attributes:
         kernel: smoothing kernel, a name in ``sphjax.KERNELS``: "wendland" (Wendland C2),
-            "wendland_c4" (Wendland C4) or "cubic" (cubic spline), all with support 2h; see
-            ``sphjax._kernel``.
+            "wendland_c4" (Wendland C4), "cubic" (cubic spline), "quadratic" (Johnson et al.
+            1996), all with support 2h, or "gaussian" (truncated at 3h); see ``sphjax._kernel``.
         h_factor: smoothing length over particle spacing h / dp [-], in [1, 2.5]. Default 1.6:
             at H/dp = 2 waves lose ~3 % of their height per wavelength, against ~10 % at 1.3.
         sound_speed_coefficient: c0 = coefficient * sqrt(g * depth) [-], in [3, 100].

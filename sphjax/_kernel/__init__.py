@@ -8,16 +8,20 @@ its ``w`` and ``grad_factor`` must provide.
 from ._base import KERNELS, Kernel, get_kernel, register_kernel
 
 # Import order is registration order, which is the order error messages list the names in:
-# the default first.
+# the default first, then the other compact kernels, the Gaussian last.
 # isort: off
 from .wendland import WENDLAND, WENDLAND_C4, wendland_1d
 from .cubic import CUBIC
+from .quadratic import QUADRATIC
+from .gaussian import GAUSSIAN
 
 # isort: on
 
 __all__ = [
     "CUBIC",
+    "GAUSSIAN",
     "KERNELS",
+    "QUADRATIC",
     "WENDLAND",
     "WENDLAND_C4",
     "Kernel",
