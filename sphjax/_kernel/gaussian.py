@@ -6,7 +6,9 @@ integral (exp(-9) = 1.2e-4 lies beyond), so alpha is renormalised by that factor
 truncated kernel integrates to 1 exactly. W is not shifted to vanish at the cut-off: it and
 dW/dr jump there by exp(-9) = 1.2e-4 of W(0) and 6 exp(-9) = 7.4e-4 of 1/h W(0), so a pair
 entering the support switches on with that small step (the other kernels switch on smoothly).
-The support 3h reaches 3 h_factor dp, so walls need more layers than for the 2h kernels.
+The support 3h reaches 3 h_factor dp, so walls need more layers than for the 2h kernels:
+Adami walls need ceil(3 h_factor - 0.5) of at most 4 layers, so h_factor <= 1.5 with them;
+h = 1.3 dp (support 3.9 dp) keeps a still tank with two-layer dynamic walls hydrostatic.
 """
 
 from __future__ import annotations
