@@ -323,7 +323,9 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _configure_validate(parser: argparse.ArgumentParser) -> None:
-    from ._validation import CASE_NAMES
+    # The case names only: the subpackage imports matplotlib when a case draws, not here, so
+    # `sphjax validate --help` works without the `validate` extra.
+    from .validation import CASE_NAMES
 
     parser.add_argument(
         "--out", type=Path, required=True, metavar="DIR", help="directory for the report"
@@ -349,8 +351,12 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
     _configure_validate,
 )
 def _validate(args: argparse.Namespace) -> int:
-    from ._validation import validate
+    from .validation import require_matplotlib, validate
 
+    try:
+        require_matplotlib()  # before anything runs or --out is created
+    except ImportError as error:
+        raise UsageError(str(error)) from None
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out}: exists and is not a directory")
     command = f"sphjax validate --out {args.out}" + (" --quick" if args.quick else "")

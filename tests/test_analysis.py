@@ -109,7 +109,7 @@ def test_validation_wave_analysis_recovers_biesel_from_linear_theory(mode):
     overshoot (+1.6 % at 3.5 L): the decay fit of linear theory reads -1.9 % (a growth), so
     the check leans, if anything, in the simulation's favour; here it must lie within -2.5 %
     and +0.5 %."""
-    from sphjax._validation import _waves
+    from sphjax.validation import _waves
 
     for spec in _waves.REGULAR[mode]:
         case = spec.case()
@@ -133,7 +133,7 @@ def test_linear_elevation_adds_the_end_wall_reflection():
     the wall the two are equal (the elevation doubles, a standing-wave antinode); before the
     reflection can have come back the record is the incident wave alone, and after it has,
     it is not."""
-    from sphjax._validation import _waves
+    from sphjax.validation import _waves
 
     spec = _waves.REGULAR["quick"][0]
     case = spec.case()

@@ -1,7 +1,7 @@
 """The validation suite: its measures on synthetic data, and the quick mode end to end.
 
 The quick mode (``sphjax validate --quick``) runs every case at coarse resolution; its
-tolerances are those of ``sphjax._validation`` for mode "quick" and are stated in the report:
+tolerances are those of ``sphjax.validation`` for mode "quick" and are stated in the report:
 hydrostatic bed pressure 1 %, profile 2 %, surface dp/2; dam-break front RMS 15 %; regular
 waves at H/dp = 2 height 15 %, wavelength 5 %, orbital velocities 20 %, decay over 3 L 25 %,
 energy 25 %; convergence: the error falls at each refinement; thesis flume and beaches run to
@@ -10,13 +10,16 @@ the end without blow-up.
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from sphjax._cli import main
-from sphjax._validation import CASE_NAMES, _beach, _dam_break
-from sphjax._validation._report import CaseReport, Check, write_report
+from sphjax.validation import CASE_NAMES, _beach, _dam_break
+from sphjax.validation._report import CaseReport, Check, write_report
+
+TINY_FLUME = Path(__file__).resolve().parents[1] / "experiments" / "tiny_flume.toml"
 
 # --------------------------------------------------------------------------- measures
 
@@ -134,7 +137,7 @@ def test_beach_predictions_match_the_thesis_tables():
 def test_full_regular_wave_cases_meet_the_issue_conditions():
     """Three distinct non-breaking (T, H, d) with H/dp >= 8 and gauges over 1-3 L (issue 5)."""
     from sphjax._theory import breaking_checks
-    from sphjax._validation._waves import REGULAR
+    from sphjax.validation._waves import REGULAR
 
     specs = REGULAR["full"]
     assert len({(s.period, s.height, s.depth) for s in specs}) == len(specs) >= 3
@@ -182,12 +185,9 @@ def test_quick_case_passes(quick, case):
 def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
     from sphjax import load_case
     from sphjax._simulate import prepare
-    from sphjax._validation._common import run_case_cached
-    from sphjax._validation._thesis import experiments_dir
+    from sphjax.validation._common import run_case_cached
 
-    case = load_case(
-        experiments_dir() / "tiny_flume.toml", {"run.t_end": 0.4, "run.snapshot_dt": 0.2}
-    )
+    case = load_case(TINY_FLUME, {"run.t_end": 0.4, "run.snapshot_dt": 0.2})
     setup = prepare(case)
     fresh, ds = run_case_cached(case, tmp_path / "tiny", setup=setup)
     assert "loaded_from" not in fresh.facts and len(fresh.snapshots) >= 2
@@ -217,9 +217,7 @@ def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
     shown = case.with_overrides({"run.progress": not case.run.progress})
     assert "loaded_from" in run_case_cached(shown, tmp_path / "tiny", setup=setup)[0].facts
     # A changed configuration is run again, and replaces the stored run.
-    longer = load_case(
-        experiments_dir() / "tiny_flume.toml", {"run.t_end": 0.6, "run.snapshot_dt": 0.2}
-    )
+    longer = load_case(TINY_FLUME, {"run.t_end": 0.6, "run.snapshot_dt": 0.2})
     rerun, ds3 = run_case_cached(longer, tmp_path / "tiny", setup=prepare(longer))
     assert "loaded_from" not in rerun.facts and ds3.time.values[-1] > ds.time.values[-1]
     assert (
@@ -232,7 +230,7 @@ def test_quick_validation_resumes_from_its_stored_runs(quick, tmp_path):
     and reports the same numbers."""
     import shutil
 
-    from sphjax._validation import validate
+    from sphjax.validation import validate
 
     _, out, summary = quick
     for i in range(1, 5):

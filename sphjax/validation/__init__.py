@@ -1,8 +1,15 @@
-"""The validation suite: ``sphjax validate --out DIR [--quick]`` or :func:`validate`.
+"""The validation suite, an optional part of sphjax: ``sphjax validate --out DIR [--quick]
+[--case NAME ...]`` or :func:`validate`.
+
+It needs matplotlib for its figures, which the core package does not: install it with
+``pip install "sphjax[validate]"``. ``import sphjax`` does not import this subpackage.
 
 Each case is a module with ``validate(mode, out, progress) -> CaseReport``; :data:`CASE_NAMES` lists
 them in report order. ``mode`` is "quick" (coarse, a few minutes in all, run by the test suite)
-or "full" (the resolutions and tolerances of the validation issue).
+or "full" (the resolutions and tolerances of the validation issue). The case files and the
+reference data the cases read are shipped in the package (``sphjax/validation/cases/`` and
+``data/``) and found through it, so an installed wheel validates the same cases as a source
+checkout; :func:`case_file` gives one, e.g. to copy it as a starting point.
 
 Every case but the hydrostatic tank (which needs the final particle state) keeps each completed
 run in ``OUT/runs/<case name>.nc`` (the records, the resolved configuration and the run facts)
@@ -21,10 +28,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from . import _common
+from ._common import MISSING_MATPLOTLIB, case_file, require_matplotlib
 from ._report import CaseReport, Check, write_report
-
-MODES = ("quick", "full")
-
 
 # Case name -> (module, function), in report order; modules are imported when a case runs.
 _REGISTRY = {
@@ -57,12 +62,15 @@ def validate(
     quick: coarse resolution and the tolerances stated for it; cases: a subset of
     :data:`CASE_NAMES` (default all); progress: print a line per case and per-run progress bars.
     A case that fails to run (a blow-up) is reported as failed with its error; the others go on.
+    Raises ``ValueError`` for an unknown case and ``ImportError`` (with the ``pip install``
+    line) if matplotlib is missing, before anything runs or is written.
     """
     mode = "quick" if quick else "full"
     selected = list(CASE_NAMES if cases is None else cases)
     for name in selected:
         if name not in _REGISTRY:
             raise ValueError(f"case = {name!r}: must be one of {', '.join(CASE_NAMES)}")
+    require_matplotlib()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     command = command or f"sphjax validate --out {out}" + (" --quick" if quick else "")
@@ -100,4 +108,12 @@ def validate(
     return write_report(out, reports, mode, command)
 
 
-__all__ = ["CASE_NAMES", "MODES", "CaseReport", "Check", "validate"]
+__all__ = [
+    "CASE_NAMES",
+    "MISSING_MATPLOTLIB",
+    "CaseReport",
+    "Check",
+    "case_file",
+    "require_matplotlib",
+    "validate",
+]

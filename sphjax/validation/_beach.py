@@ -231,7 +231,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
             "Observed type from the crest speed ratio B where the still-water depth is at "
             "least H (B_seaward) and the overturn length J (surging: B_seaward < 1; else "
             "plunging: J >= max(3 dp, 0.5 H); else spilling); see the module doc of "
-            "sphjax/_validation/_beach.py for the measures."
+            "sphjax/validation/_beach.py for the measures."
         ),
     )
     rows, outcomes, wall, plt = [], [], 0.0, pyplot()

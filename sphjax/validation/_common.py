@@ -1,4 +1,4 @@
-"""Shared pieces of the validation cases: running a case, figures, and resolution settings."""
+"""Shared pieces of the validation cases: running a case, figures, and the packaged files."""
 
 from __future__ import annotations
 
@@ -7,12 +7,53 @@ import contextvars
 import json
 import sys
 import time
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 import numpy as np
 
 from .._output import snapshots_to_dataset, to_dataset, write_netcdf
 from .._simulate import RunResult, SimulationError, prepare, simulate
+
+MISSING_MATPLOTLIB = (
+    "the validation draws its figures with matplotlib, which is not installed; "
+    'install it with: pip install "sphjax[validate]"'
+)
+
+
+def require_matplotlib() -> None:
+    """Raise ``ImportError`` saying how to install the ``validate`` extra if matplotlib cannot
+    be imported, so that a validation fails before it runs anything, not at its first figure."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError as error:
+        raise ImportError(MISSING_MATPLOTLIB) from error
+
+
+def package_file(*parts: str) -> Traversable:
+    """A file shipped inside ``sphjax.validation`` (``"cases", NAME`` or ``"data", NAME``),
+    found through the installed package, so that an installed wheel reads the same files as a
+    source checkout."""
+    return resources.files(__package__).joinpath(*parts)
+
+
+def case_file(name: str) -> Traversable:
+    """The packaged case file ``name`` (e.g. ``"thesis_flume_case1.toml"``); a copy of it is a
+    starting point for one's own case."""
+    resource = package_file("cases", name)
+    if not resource.is_file():
+        known = sorted(r.name for r in package_file("cases").iterdir() if r.name.endswith(".toml"))
+        raise FileNotFoundError(f"no packaged case file {name!r}; there are: {', '.join(known)}")
+    return resource
+
+
+def load_packaged_case(name: str, overrides=None):
+    """:func:`sphjax.load_case` of the packaged case file ``name``."""
+    from .._config import load_case
+
+    with resources.as_file(case_file(name)) as path:
+        return load_case(path, overrides)
 
 
 def run_case(case, *, progress: bool = False, setup=None, params=None):

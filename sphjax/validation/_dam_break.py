@@ -19,7 +19,15 @@ from pathlib import Path
 import numpy as np
 
 from .._config import Case
-from ._common import Timer, pyplot, run_case_cached, run_facts, save_figure, snapshot_scatter
+from ._common import (
+    Timer,
+    package_file,
+    pyplot,
+    run_case_cached,
+    run_facts,
+    save_figure,
+    snapshot_scatter,
+)
 from ._report import CaseReport, markdown_table
 
 REFERENCE = "martin_moyce_1952.csv"
@@ -34,14 +42,11 @@ SETTINGS = {
 SOLVER = {"artificial_viscosity": 0.1, "sound_speed_coefficient": 20.0}
 
 
-def reference_path() -> Path:
-    """The Martin & Moyce table shipped with sphjax (a copy of shared/reference's)."""
-    return Path(__file__).resolve().parent / "data" / REFERENCE
-
-
 def load_reference(n2: int = N2) -> tuple[np.ndarray, np.ndarray]:
-    """Martin & Moyce (T, Z) for column height/width ``n2``."""
-    lines = [ln for ln in reference_path().read_text().splitlines() if not ln.startswith("#")]
+    """Martin & Moyce (T, Z) for column height/width ``n2``, from the table shipped in the
+    package (``sphjax/validation/data/``, a copy of shared/reference's)."""
+    text = package_file("data", REFERENCE).read_text()
+    lines = [ln for ln in text.splitlines() if not ln.startswith("#")]
     data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:] if ln.strip()])
     rows = data[data[:, 0] == n2]
     return rows[:, 1], rows[:, 2]

@@ -3,16 +3,17 @@
 20 m long, 0.4 m deep, piston paddle 0.65 m tall; T = 1 and 2 s, paddle amplitude A = S0 / 2 =
 0.25 and 0.125 m (thesis table 5.1); gauges next to the paddle (0.3 m, just beyond its largest
 excursion), at 2, 4, 8 and 15 m; velocity probes at each station at the still-water surface,
-0.19 m below it and 0.09 m above the bed. The case files are ``experiments/
-thesis_flume_case{1..4}.toml`` (cubic spline kernel, Shepard filter every 30 steps, as in the
-thesis). All four share one compiled program: they differ only in the wavemaker parameters.
+0.19 m below it and 0.09 m above the bed. The case files are shipped in the package,
+``sphjax/validation/cases/thesis_flume_case{1..4}.toml`` (cubic spline kernel, Shepard filter
+every 30 steps, as in the thesis). All four share one compiled program: they differ only in the
+wavemaker parameters.
 
 Three of the four settings exceed the breaking limits and break at the paddle; the check here is
 that they run to 10 s without blow-up. The rest is a point-by-point comparison with the thesis's
 stated findings (which case has the largest waves at each station, the energy ranking,
 velocities), each marked as agreeing or not, with the reason where it does not.
 
-Each completed run is kept in ``OUT/runs/`` (see ``sphjax._validation``), so that an
+Each completed run is kept in ``OUT/runs/`` (see ``sphjax.validation``), so that an
 interrupted full validation (about an hour and a half for these four on two CPU cores) resumes
 where it stopped.
 """
@@ -25,10 +26,17 @@ from pathlib import Path
 import numpy as np
 
 from .._analysis import zero_crossing_heights
-from .._config import load_case
 from .._simulate import default_params, prepare
 from .._theory import breaking_checks, group_speed, piston_height
-from ._common import Timer, pyplot, run_case_cached, run_facts, save_figure, snapshot_scatter
+from ._common import (
+    Timer,
+    load_packaged_case,
+    pyplot,
+    run_case_cached,
+    run_facts,
+    save_figure,
+    snapshot_scatter,
+)
 from ._report import CaseReport, markdown_table
 
 CASE_FILES = tuple(f"thesis_flume_case{i}.toml" for i in range(1, 5))
@@ -37,20 +45,12 @@ LEVELS = ((0.0, "surface"), (-0.19, "0.19 m below the surface"), (-0.31, "0.09 m
 SETTINGS = {"quick": {"tank.dp": 0.1, "run.t_end": 10.0}, "full": {}}
 
 
-def experiments_dir() -> Path:
-    """``experiments/`` of the source tree (or ``SPHJAX_EXPERIMENTS``)."""
-    import os
-
-    if "SPHJAX_EXPERIMENTS" in os.environ:
-        return Path(os.environ["SPHJAX_EXPERIMENTS"])
-    return Path(__file__).resolve().parents[2] / "experiments"
-
-
 def load_cases(mode: str):
+    """The four packaged thesis cases at the resolution of ``mode`` ("quick" or "full")."""
     overrides = {**SETTINGS[mode], "run.progress": False}
     if mode == "quick":
         overrides["run.snapshot_dt"] = 2.5
-    return [load_case(experiments_dir() / f, overrides) for f in CASE_FILES]
+    return [load_packaged_case(f, overrides) for f in CASE_FILES]
 
 
 def wave_heights(ds) -> np.ndarray:
@@ -74,8 +74,9 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         key="thesis_flume",
         title="The thesis's ocean-wave flume (four cases)",
         summary=(
-            f"Case files experiments/thesis_flume_case1-4.toml, dp = {cases[0].tank.dp:g} m, "
-            f"{cases[0].run.t_end:g} s each; cubic spline kernel, artificial viscosity "
+            "Case files sphjax/validation/cases/thesis_flume_case1-4.toml, "
+            f"dp = {cases[0].tank.dp:g} m, {cases[0].run.t_end:g} s each; cubic spline kernel, "
+            "artificial viscosity "
             f"{cases[0].solver.artificial_viscosity:g}, Shepard filter every "
             f"{cases[0].solver.shepard_every} steps."
         ),

@@ -6,7 +6,7 @@ SLOPE is one of the validation's beaches ("1:100", "1:15", "1:8"); the full mode
 ``sphjax validate`` runs them at the dp of ``_beach.SETTINGS`` (0.005 m; it was 0.01 m
 before this study showed that the 1:15 jet is not resolved there). This script runs the same
 case (depth 0.2 m, T = 1.5 s, 8 s, snapshots every T/30) at DP [m], applies the same breaking
-measures and classification (``sphjax._validation._beach``: overturn length J, crest speed
+measures and classification (``sphjax.validation._beach``: overturn length J, crest speed
 ratio B, onset) and prints one JSON line, also written to OUT.json. It is a study, not a
 check. ``--runs DIR`` keeps the run (records and snapshots) in DIR and reuses it when the
 configuration is the same.
@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sphjax._validation import _beach
-from sphjax._validation._common import run_case, run_case_cached
+from sphjax.validation import _beach
+from sphjax.validation._common import run_case, run_case_cached
 
 
 def main(argv: list[str]) -> int:

@@ -22,7 +22,7 @@ import wave_damping_study as wds
 
 from sphjax._analysis import steady_window
 from sphjax._theory import linear_velocity_amplitudes
-from sphjax._validation._common import run_case
+from sphjax.validation._common import run_case
 
 T, dp, H = 0.8, 0.02, 0.04
 

@@ -6,7 +6,7 @@
 
 The full mode of ``sphjax validate`` runs its three regular-wave cases (CASE = 1, 2, 3:
 T = 0.8, 1.0, 1.2 s; default 1) at H/dp = 8 (dp = 0.005, 0.0075, 0.0075 m). This script runs
-the same tank, gauges and measurements (``sphjax._validation._waves.measure``) at DP [m], e.g.
+the same tank, gauges and measurements (``sphjax.validation._waves.measure``) at DP [m], e.g.
 0.01 m for case 1 (H/dp = 4), prints the headline numbers and writes them to OUT.json. At
 another DP it is an intermediate point between the quick mode (H/dp = 2) and the full mode,
 not a check. ``--gauges`` replaces the gauge positions [wavelengths] (a shorter tank: the last
@@ -26,7 +26,7 @@ import json
 import sys
 
 from sphjax._config import parse_set_arguments
-from sphjax._validation import _waves
+from sphjax.validation import _waves
 
 
 def main(argv: list[str]) -> int:

@@ -18,8 +18,8 @@ import sys
 import time
 
 from sphjax._analysis import first_harmonic, steady_height
-from sphjax._validation import _waves
-from sphjax._validation._common import run_case
+from sphjax.validation import _waves
+from sphjax.validation._common import run_case
 
 VARIANTS = {
     "base": {},
