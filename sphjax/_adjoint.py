@@ -1,4 +1,4 @@
-"""A hand-built reverse-mode rule for the SPH rates that needs no scatter-add.
+"""A reverse-mode rule for the SPH rates that needs no scatter-add.
 
 ``compute_rates`` is a sum over the pairs of a dense neighbour list. JAX's own reverse mode
 transposes the neighbour gather ``table[idx]`` into a scatter-add, and it stores (or, under
@@ -16,18 +16,19 @@ with b's data held fixed. Each row reads its neighbours' data and cotangents wit
 row's own data only, so no scatter is needed and nothing per pair is stored: the residuals of
 the rule are the rates' inputs.
 
-``G`` is written out for each term of ``sphjax._physics._pair_rates`` (continuity, density
-diffusion with its hydrostatic correction, pressure, artificial and laminar viscosity, XSPH);
-particle shifting is not pair-separable (a nonlinear function of per-particle sums), so a
-case with shifting needs JAX's own rule (``rates_function`` says so; ``calibrate`` asks
-``covers`` and picks it).
+``G`` is generated from the pair terms of ``sphjax._physics.terms`` (``TERMS``: continuity,
+density diffusion with its hydrostatic correction, pressure and artificial viscosity, laminar
+viscosity, XSPH), the same functions the forward rates sum: each term is evaluated on the
+block's pairs and on the swapped pairs (``PairData.swapped``) and dotted with the cotangents
+of both partners, so a new term is written once. Particle shifting is not pair-separable (a
+nonlinear function of per-particle sums), so a case with shifting needs JAX's own rule
+(``rates_function`` says so; ``calibrate`` asks ``covers`` and picks it).
 ``tests/test_adjoint.py`` checks the rule against JAX's in float64. The symmetry it relies on
 holds for every list that did not overflow, and an overflow is an error of its own.
 
-Cost at 21k particles on 2 CPU cores: the cotangents of one rate evaluation take about 2.5x
-the evaluation itself, against about 3.7x by JAX's rule; reverse mode through a rollout is about
-1.7x faster (README, Performance). A closed form of dG/da written out by hand was no faster
-than JAX's derivative of ``G``, so the code keeps the latter.
+Its cost against JAX's rule is measured by ``benchmarks/gradient_cost.py`` (``--modes
+reverse,reverse_autodiff``; results in ``benchmarks/results/``). JAX differentiates ``G``; no
+closed form of dG/da is written out.
 
 A ``jax.custom_vjp`` rule cannot be used in forward mode (``jax.jvp``): ``make_rollout``
 chooses it only with ``adjoint="pair_symmetric"``.
@@ -47,11 +48,10 @@ from ._physics import (
     _Pairs,
     _table,
     compute_rates,
-    pressure,
     rate_columns,
     resolve_pair_block,
-    sound_speed,
 )
+from ._physics.terms import active_terms, pair_data
 
 ADJOINTS = ("autodiff", "pair_symmetric")
 # The checkpoint name of the rates an evaluation returns and of the inputs the rule keeps:
@@ -83,55 +83,44 @@ def rates_function(adjoint: str, const: SPHConstants):
     return pair_symmetric_rates
 
 
+# The cotangent columns of each rate output (acceleration, density rate, drift).
+_COTANGENTS = {"acc": ("ct_ax", "ct_az"), "rho": ("ct_rho",), "drift": ("ct_dx", "ct_dz")}
+
+
+def _side_cotangents(pairs: _Pairs, get) -> dict:
+    """{output: cotangent} of one side of the pairs, read with ``get`` (``pairs.own`` or
+    ``pairs.col``): (B, 1) or (B, K), with a last axis of 2 for the vector outputs."""
+    out = {}
+    for output, names in _COTANGENTS.items():
+        if pairs.has(names[0]):
+            out[output] = get(names[0]) if len(names) == 1 else jnp.stack(list(map(get, names)), -1)
+    return out
+
+
+def _inner(cotangent, value):
+    """<cotangent, value> pair by pair: (B, K)."""
+    return jnp.sum(cotangent * value, axis=-1) if value.ndim == 3 else cotangent * value
+
+
 def _pair_objective(own, pairs: _Pairs, const: SPHConstants, hydro_z):
-    """Sum over the block's pairs of G(a, b) as a function of the rows' own data.
+    """Sum over the block's pairs of G(a, b) = <ct_a, t(a, b)> + <ct_b, t(b, a)>, summed over
+    the active terms of ``sphjax._physics.terms.TERMS``, as a function of the rows' own data.
 
     own: dict of (B, 1) arrays x, z, u, w, rho (the differentiated row data); the neighbour
-    data, the masses, the masks and every cotangent come from ``pairs`` (held fixed).
+    data, the masses, the masks and every cotangent come from ``pairs`` (held fixed). Each
+    term is evaluated on the pairs and on the swapped pairs.
     """
-    valid = pairs.valid
-    r_ab = jnp.stack([own["x"] - pairs.col("x"), own["z"] - pairs.col("z")], -1)
-    r2 = jnp.where(valid, jnp.sum(r_ab * r_ab, axis=-1), const.support**2)
-    r = jnp.sqrt(r2)
-    f = jnp.where(valid, const.kernel.grad_factor(r, const.h), 0.0)
-    v_ab = jnp.stack([own["u"] - pairs.col("u"), own["w"] - pairs.col("w")], -1)
-    vr = jnp.sum(v_ab * r_ab, axis=-1)
-    m_a, m_b = pairs.own("m"), pairs.col("m")
-    rho_a, rho_b = own["rho"], pairs.col("rho")
-    # Cotangents: of acceleration (only moving particles have one), density rate, drift.
-    lam_a = jnp.stack([pairs.own("ct_ax"), pairs.own("ct_az")], -1)
-    lam_b = jnp.stack([pairs.col("ct_ax"), pairs.col("ct_az")], -1)
-    mu_a, mu_b = pairs.own("ct_rho"), pairs.col("ct_rho")
-    # sum_b <lam_a, m_b s r_ab> + <lam_b, m_a s r_ba> = <m_b lam_a - m_a lam_b, r_ab> s.
-    lam_r = jnp.sum((m_b[..., None] * lam_a - m_a[..., None] * lam_b) * r_ab, axis=-1)
-
-    # Continuity: t(a, b) = m_b vr f, symmetric in vr and f.
-    g = vr * f * (mu_a * m_b + mu_b * m_a)
-    if const.delta > 0.0:
-        fluid_pair = pairs.own_fluid & pairs.nb_fluid
-        s_a, s_b = rho_a, rho_b
-        if hydro_z is not None:
-            s_a, s_b = s_a - hydro_z(own["z"]), s_b - pairs.col("rho_h")
-        q = jnp.where(fluid_pair, 2.0 * r2 * f / (r2 + const.eta2), 0.0)  # psi = q (s_a - s_b)
-        coupling = mu_a * m_b / rho_b - mu_b * m_a / rho_a
-        g = g + const.delta * const.h * const.c0 * q * (s_a - s_b) * coupling
-    coef = pressure(rho_a, const) / rho_a**2 + pressure(rho_b, const) / rho_b**2
-    if const.alpha > 0.0:
-        c_ab = 0.5 * (sound_speed(rho_a, const) + sound_speed(rho_b, const))
-        mu = const.h * vr / (r2 + const.eta2)
-        coef = coef + jnp.where(vr < 0.0, -const.alpha * c_ab * mu / (0.5 * (rho_a + rho_b)), 0.0)
-    g = g - coef * f * lam_r
-    if const.nu > 0.0:
-        lam_s = 4.0 * const.nu * r2 * f / ((rho_a + rho_b) * (r2 + const.eta2))
-        lam_v = jnp.sum((m_b[..., None] * lam_a - m_a[..., None] * lam_b) * v_ab, axis=-1)
-        g = g + lam_s * lam_v
-    if const.xsph > 0.0:
-        fluid_pair = pairs.own_fluid & pairs.nb_fluid
-        w = jnp.where(valid & fluid_pair, const.kernel.w(r, const.h), 0.0)
-        xi_a = jnp.stack([pairs.own("ct_dx"), pairs.own("ct_dz")], -1)
-        xi_b = jnp.stack([pairs.col("ct_dx"), pairs.col("ct_dz")], -1)
-        xi_v = jnp.sum((m_b[..., None] * xi_a - m_a[..., None] * xi_b) * v_ab, axis=-1)
-        g = g - const.xsph * w / (0.5 * (rho_a + rho_b)) * xi_v
+    if hydro_z is not None:
+        own = own | {"rho_h": hydro_z(own["z"])}
+    ab = pair_data(pairs, const, own)
+    ba = ab.swapped()
+    ct_a, ct_b = _side_cotangents(pairs, pairs.own), _side_cotangents(pairs, pairs.col)
+    g = 0.0
+    for term in active_terms(const):
+        out = term.output
+        value = _inner(ct_a[out], term.fn(ab, const)) + _inner(ct_b[out], term.fn(ba, const))
+        c = term.coefficient(const)
+        g = g + (value if c == 1.0 else c * value)
     return jnp.sum(g)
 
 
