@@ -245,7 +245,7 @@ class SphjaxTimer:
             "device": str(dev),
             "device_kind": dev.device_kind,
             "platform": dev.platform,
-            "row_devices": setup.const.row_devices,
+            "row_devices": setup.execution.row_devices,
             "dtype": str(state.position.dtype),
             "n_particles": n,
             "n_fluid": int(fluid.sum()),
@@ -511,7 +511,7 @@ def main(argv=None) -> int:
         assert verlet_setup.layout.n_particles == n
         sj_verlet_timer = SphjaxTimer(verlet_setup, steps, args.warmup_steps)
     sj_one_timer = None
-    if not args.no_one_device and setup.const.row_devices > 1:
+    if not args.no_one_device and setup.execution.row_devices > 1:
         log("sphjax (row_devices = 1: pair sums on one device): compiling and warming up ...")
         from sphjax._simulate import prepare
 

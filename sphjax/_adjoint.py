@@ -43,13 +43,14 @@ import jax.numpy as jnp
 from jax.ad_checkpoint import checkpoint_name
 
 from ._physics import (
+    Execution,
     SPHConstants,
     _blocked,
     _Pairs,
     _table,
     compute_rates,
+    default_execution,
     rate_columns,
-    resolve_pair_block,
 )
 from ._physics.terms import active_terms, pair_data
 
@@ -124,23 +125,44 @@ def _pair_objective(own, pairs: _Pairs, const: SPHConstants, hydro_z):
     return jnp.sum(g)
 
 
-@partial(jax.custom_vjp, nondiff_argnums=(6, 7, 8))
-def pair_symmetric_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z):
+def pair_symmetric_rates(
+    position,
+    velocity,
+    density,
+    idx,
+    active,
+    mass,
+    is_fluid,
+    const,
+    hydro_z=None,
+    execution: Execution | None = None,
+):
     """``compute_rates`` (same arguments, same values) with the pair-symmetric reverse rule.
 
     Reverse mode gives cotangents for position, velocity and density; idx, active and mass
     get none (they are integer, boolean and fixed by the layout).
     """
-    return compute_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z)
+    execution = default_execution() if execution is None else execution
+    args = (position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution)
+    return _pair_symmetric_rates(*args)
 
 
-def _fwd(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z):
-    out = compute_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z)
+@partial(jax.custom_vjp, nondiff_argnums=(6, 7, 8, 9))
+def _pair_symmetric_rates(
+    position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution
+):
+    args = (position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution)
+    return compute_rates(*args)
+
+
+def _fwd(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution):
+    args = (position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution)
+    out = compute_rates(*args)
     kept = checkpoint_name((position, velocity, density), RATES_NAME)
     return out, (*kept, idx, active, mass)
 
 
-def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
+def _bwd(is_fluid, const, hydro_z, execution, residuals, cotangents):
     position, velocity, density, idx, active, mass = residuals
     ct_acc, ct_rho, ct_drift = cotangents
     moving = (jnp.asarray(is_fluid) & active)[:, None]
@@ -165,14 +187,14 @@ def _bwd(is_fluid, const, hydro_z, residuals, cotangents):
         grads = jax.grad(_pair_objective)(own, pairs, const, hydro_z)
         return tuple(grads[k][:, 0] for k in ("x", "z", "u", "w", "rho"))
 
-    block = resolve_pair_block(const.pair_block, idx.shape[1])
-    gx, gz, gu, gw, grho = _blocked(block_cotangents, table, idx, block, const.row_devices)
+    block = execution.block_for(idx.shape[1])
+    gx, gz, gu, gw, grho = _blocked(block_cotangents, table, idx, block, execution.row_devices)
     ct_position = jnp.stack([gx, gz], -1).astype(position.dtype)
     ct_velocity = jnp.stack([gu, gw], -1).astype(velocity.dtype)
     return ct_position, ct_velocity, grho.astype(density.dtype), None, None, None
 
 
-pair_symmetric_rates.defvjp(_fwd, _bwd)
+_pair_symmetric_rates.defvjp(_fwd, _bwd)
 
 
 __all__ = ["ADJOINTS", "RATES_NAME", "covers", "pair_symmetric_rates", "rates_function"]

@@ -19,6 +19,7 @@ from ._adjoint import RATES_NAME
 from ._boundary import adami_wall_density
 from ._geometry import FLUID, PADDLE, Layout
 from ._physics import (
+    Execution,
     SPHConstants,
     compute_rates,
     make_hydrostatic_density,
@@ -100,8 +101,9 @@ class _Flume:
         max_escaped_fraction: float = 0.01,
         rates_fn=compute_rates,
         paddle_law: PaddleLaw = FIRST_ORDER,
+        execution: Execution | None = None,
     ):
-        self.rates_fn = rates_fn
+        self.rates_fn, self.execution = rates_fn, execution
         self.paddle_law = paddle_law
         self.const, self.search, self.dtype, self.max_dev = const, search, dtype, max_dev
         # Fluid particles allowed to leave the domain before the run counts as failed.
@@ -149,7 +151,7 @@ class _Flume:
             )  # fmt: skip
         acc, drho, drift = self.rates_fn(
             position, velocity, density, nbrs.idx, active, self.mass, self.is_fluid,
-            self.const, self.rho_h,
+            self.const, self.rho_h, self.execution,
         )  # fmt: skip
         if self.const.boundary == "adami":  # set at each evaluation, not integrated
             drho = jnp.where(self.is_fluid_j, drho, 0.0)
@@ -173,7 +175,7 @@ class _Flume:
         return jax.lax.cond(
             step % self.const.shepard_every == 0,
             lambda r: shepard_filter(
-                pos, r, nbrs.idx, active, self.mass, self.is_fluid, self.const
+                pos, r, nbrs.idx, active, self.mass, self.is_fluid, self.const, self.execution
             ),
             lambda r: r,
             rho,
@@ -247,6 +249,7 @@ def symplectic(
     max_escaped_fraction: float = 0.01,
     rates_fn=compute_rates,
     paddle_law: PaddleLaw = FIRST_ORDER,
+    execution: Execution | None = None,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the symplectic step of SPHysics/DualSPHysics.
 
@@ -261,6 +264,7 @@ def symplectic(
     f = _Flume(
         layout, const, search, max_density_deviation, dtype, dt,
         max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn, paddle_law=paddle_law,
+        execution=execution,
     )  # fmt: skip
     dt = f.dt
 
@@ -297,6 +301,7 @@ def verlet(
     euler_every: int = 40,
     rates_fn=compute_rates,
     paddle_law: PaddleLaw = FIRST_ORDER,
+    execution: Execution | None = None,
 ):
     """Build ``(init_fn, step_fn, refresh_fn)``: the Verlet scheme of DualSPHysics.
 
@@ -308,11 +313,12 @@ def verlet(
     with the rates F, D, drift at level n, and every ``euler_every`` steps (and the first) an
     Euler step v(n+1) = v(n) + dt F(n), rho(n+1) = rho(n) + dt D(n) that keeps the even and
     odd steps from drifting apart (Monaghan 1994; DualSPHysics' ``VerletSteps`` = 40).
-    rates_fn, paddle_law: as for :func:`symplectic`.
+    rates_fn, paddle_law, execution: as for :func:`symplectic`.
     """
     f = _Flume(
         layout, const, search, max_density_deviation, dtype, dt, keep_previous=True,
         max_escaped_fraction=max_escaped_fraction, rates_fn=rates_fn, paddle_law=paddle_law,
+        execution=execution,
     )  # fmt: skip
     dt = f.dt
 

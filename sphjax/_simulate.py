@@ -23,8 +23,8 @@ from ._geometry import Layout, build_layout
 from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
 from ._observe import make_observer
-from ._parallel import resolve_row_devices
-from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
+from ._physics import Execution, SPHConstants, constants_from_case, stable_time_step
+from ._physics.execution import platform_execution
 from ._theory import paddle_excursion
 from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
 
@@ -54,6 +54,9 @@ class Setup:
     observe: Any
     params: WavemakerParams
     dtype: Any
+    # How the pair sums run: chosen for the default backend, overridden by the case's
+    # solver.pair_block and solver.row_devices.
+    execution: Execution = Execution()
     # The initial neighbour list and the compiled chunks (by records per chunk and list
     # structure), shared by every run of this set-up and by copies made with
     # ``dataclasses.replace`` for other wavemaker parameters: such runs compile once.
@@ -133,8 +136,9 @@ def prepare(
         gamma=const.gamma,
         cutoff=const.support + skin,
     )
-    row_devices = resolve_row_devices(case.solver.row_devices, layout.n_particles)
-    const = dataclasses.replace(const, row_devices=row_devices)
+    execution = platform_execution(
+        case.solver.pair_block, case.solver.row_devices, layout.n_particles
+    )
     search = make_neighbor_search(
         layout.box_lo,
         layout.box_size,
@@ -153,6 +157,7 @@ def prepare(
         max_escaped_fraction=case.solver.max_escaped_fraction,
         rates_fn=rates_fn,
         paddle_law=law,
+        execution=execution,
     )
     observe = make_observer(
         layout,
@@ -176,6 +181,7 @@ def prepare(
         observe,
         params,
         dtype,
+        execution,
     )
 
 
@@ -370,8 +376,8 @@ def simulate(
         "stepping_time_s": stepping_s,
         "particle_steps_per_s": n * n_steps / max(stepping_s, 1e-9),
         "neighbor_capacity": capacity(nbrs),
-        "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
-        "row_devices": setup.const.row_devices,
+        "pair_block": setup.execution.block_for(capacity(nbrs)),
+        "row_devices": setup.execution.row_devices,
         "neighbor_reallocations": n_realloc,
         "n_escaped": escaped,
     }

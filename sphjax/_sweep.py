@@ -38,7 +38,6 @@ from ._driver import ChunkLoop, run_chunks
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import MEMBER_AXIS, capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
-from ._physics import resolve_pair_block
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
 from ._theory import EXCURSION_TERMS, paddle_excursion, piston_stroke
 from ._wavemaker import WavemakerParams
@@ -325,8 +324,8 @@ def _run_batch(
         "compile_time_s": compile_s or 0.0,
         "particle_steps_per_s": n * n_members * n_steps / max(wall - (compile_s or 0.0), 1e-9),
         "neighbor_capacity": capacity(nbrs),
-        "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
-        "row_devices": setup.const.row_devices,
+        "pair_block": setup.execution.block_for(capacity(nbrs)),
+        "row_devices": setup.execution.row_devices,
         "neighbor_reallocations": n_realloc,
         "n_devices": n_dev,
         "n_escaped": int(np.sum(~np.asarray(state.active)[:n_members])),

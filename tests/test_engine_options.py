@@ -204,12 +204,10 @@ def test_blow_up_is_reported_with_time_and_reason_and_keeps_records():
 def test_pair_blocks_agree_with_one_pass(block):
     """Rates and the Shepard filter in blocks of particles equal the one-pass sums to round-off,
     and so do their reverse-mode derivatives (float64, a disturbed flow with every term on)."""
-    import dataclasses
-
     import jax
     import jax.numpy as jnp
 
-    from sphjax._physics import compute_rates, make_hydrostatic_density, shepard_filter
+    from sphjax._physics import Execution, compute_rates, make_hydrostatic_density, shepard_filter
 
     case = _case(
         solver={
@@ -222,7 +220,7 @@ def test_pair_blocks_agree_with_one_pass(block):
     )
     setup = prepare(case)
     lay, const = setup.layout, setup.const
-    assert const.pair_block == 0
+    assert setup.execution.pair_block == 0
     assert block == 1 or lay.n_particles % block != 0  # a padded last block is exercised
     pos = jnp.asarray(lay.position)
     nbrs = setup.search.allocate(pos)
@@ -233,20 +231,21 @@ def test_pair_blocks_agree_with_one_pass(block):
     active = jnp.asarray(np.arange(len(fluid)) != 3)  # one parked particle
     mass, rho_h = jnp.asarray(lay.mass), make_hydrostatic_density(const)
 
-    def rates(c, v):
-        acc, drho, drift = compute_rates(pos, v, rho, nbrs.idx, active, mass, fluid, c, rho_h)
-        return acc, drho, drift, shepard_filter(pos, rho, nbrs.idx, active, mass, fluid, c)
+    def rates(e, v):
+        args = (nbrs.idx, active, mass, fluid, const)
+        acc, drho, drift = compute_rates(pos, v, rho, *args, rho_h, e)
+        return acc, drho, drift, shepard_filter(pos, rho, *args, e)
 
-    def loss(c, v):
-        acc, drho, drift, shep = rates(c, v)
+    def loss(e, v):
+        acc, drho, drift, shep = rates(e, v)
         return jnp.sum(acc**2) + jnp.sum(drho**2) + jnp.sum(drift**2) + jnp.sum(shep)
 
-    blocked = dataclasses.replace(const, pair_block=block)
-    ref, out = (jax.jit(lambda v, c=c: rates(c, v))(vel) for c in (const, blocked))
+    one_pass, blocked = setup.execution, Execution(pair_block=block)
+    ref, out = (jax.jit(lambda v, e=e: rates(e, v))(vel) for e in (one_pass, blocked))
     assert float(jnp.max(jnp.abs(ref[0]))) > 1.0  # the flow is disturbed: the check has teeth
     for a, b in zip(ref, out, strict=True):
         np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * float(jnp.max(jnp.abs(a))))
-    g_ref, g_out = (jax.jit(jax.grad(lambda v, c=c: loss(c, v)))(vel) for c in (const, blocked))
+    g_ref, g_out = (jax.jit(jax.grad(lambda v, e=e: loss(e, v)))(vel) for e in (one_pass, blocked))
     np.testing.assert_allclose(g_out, g_ref, rtol=1e-10, atol=1e-10 * float(jnp.max(abs(g_ref))))
 
 
@@ -262,7 +261,7 @@ def test_pair_block_auto_resolves_for_the_backend_and_list():
     assert resolve_pair_block(AUTO_BLOCK, 31) == (512 if on_cpu else 0)
     assert resolve_pair_block("auto", 1) == (4096 if on_cpu else 0)
     setup = prepare(_case(run={"t_end": 0.1}))
-    assert setup.const.pair_block == AUTO_BLOCK
+    assert setup.execution.pair_block == (AUTO_BLOCK if on_cpu else 0)
     result = simulate(setup)
     k = result.facts["neighbor_capacity"]
     assert result.facts["pair_block"] == resolve_pair_block("auto", k)

@@ -106,14 +106,15 @@ def test_split_rates_equal_unsplit(pair_block):
     active, mass = jnp.ones(n, bool), jnp.asarray(lay.mass)
     hydro = make_hydrostatic_density(setup.const)
     ct = tuple(jnp.asarray(rng.normal(size=s)) for s in ((n, 2), (n,), (n, 2)))
-    out = {}
+    out, const = {}, setup.const
     for devices in (1, 2):
-        const = dataclasses.replace(setup.const, row_devices=devices)
+        ex = dataclasses.replace(setup.execution, row_devices=devices)
 
-        def evaluate(pos, vel, rho, const=const):  # jitted: eager calls are never split
-            rates = compute_rates(pos, vel, rho, nbrs.idx, active, mass, fluid, const, hydro)
-            shep = shepard_filter(pos, rho, nbrs.idx, active, mass, fluid, const)
-            cots = _bwd(fluid, const, hydro, (pos, vel, rho, nbrs.idx, active, mass), ct)[:3]
+        def evaluate(pos, vel, rho, ex=ex):  # jitted: eager calls are never split
+            rates = compute_rates(pos, vel, rho, nbrs.idx, active, mass, fluid, const, hydro, ex)
+            shep = shepard_filter(pos, rho, nbrs.idx, active, mass, fluid, const, ex)
+            residuals = (pos, vel, rho, nbrs.idx, active, mass)
+            cots = _bwd(fluid, const, hydro, ex, residuals, ct)[:3]
             return (*rates, shep, *cots)
 
         split = "shard_map" in str(jax.make_jaxpr(evaluate)(pos, vel, rho))

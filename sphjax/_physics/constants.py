@@ -6,7 +6,6 @@ import dataclasses
 import math
 
 from .._kernels import Kernel
-from .pairs import AUTO_BLOCK
 
 
 @dataclasses.dataclass(frozen=True)
@@ -18,11 +17,8 @@ class SPHConstants:
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
     epsilon [-]; shifting: particle-shifting coefficient A [-] (0 = off); shepard_every:
     Shepard filter interval [steps] (0 = off); boundary: wall boundary condition,
-    "dynamic" or "adami" (``sphjax._boundary``); pair_block:
-    particles per block of the pair sums (0 = all at once, ``AUTO_BLOCK`` = chosen from the
-    neighbour-list capacity, see ``resolve_pair_block``); row_devices: local devices the
-    rows of the pair sums are split over (``sphjax._parallel``; 1 = no split; "auto" is
-    resolved by ``sphjax._simulate.prepare``, which knows the particle count).
+    "dynamic" or "adami" (``sphjax._boundary``). How the pair sums run (blocks, devices) is
+    not physics: see ``sphjax._physics.execution.Execution``.
     """
 
     kernel: Kernel
@@ -36,10 +32,8 @@ class SPHConstants:
     delta: float
     xsph: float
     shepard_every: int
-    pair_block: int = 0
     shifting: float = 0.0
     boundary: str = "dynamic"
-    row_devices: int = 1
 
     @property
     def b(self) -> float:
@@ -73,7 +67,6 @@ def constants_from_case(case) -> SPHConstants:
         shepard_every=s.shepard_every,
         shifting=s.shifting,
         boundary=s.boundary,
-        pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
     )
 
 

@@ -6,7 +6,6 @@ Pair sums use a dense neighbour list ``idx`` (N, K) whose padding entries equal 
 
 from __future__ import annotations
 
-import math
 from functools import partial
 
 import jax
@@ -121,23 +120,4 @@ def _map_blocks(body, table, rows, idx, block: int):
     return jax.tree.map(lambda a: a.reshape((n_blocks * block,) + a.shape[2:]), out)
 
 
-AUTO_BLOCK = -1  # SPHConstants.pair_block: chosen from the list capacity when traced
-_BLOCK_PAIRS = 16384  # pair slots per block on a CPU: ~16k keeps a block's data in cache
-
-
-def resolve_pair_block(pair_block, capacity: int) -> int:
-    """Particles per block for a list of ``capacity`` neighbours per particle.
-
-    pair_block: ``solver.pair_block`` ("auto" or ``AUTO_BLOCK``, 0, or a size). "auto" is 0
-    (one pass) off the CPU, and on a CPU the power of two nearest 16384 / capacity (256 at
-    the default h = 1.6 dp, 512 at 1.3 dp), clamped to [64, 4096].
-    """
-    if pair_block not in ("auto", AUTO_BLOCK):
-        return int(pair_block)
-    if jax.default_backend() != "cpu":
-        return 0
-    block = 2 ** round(math.log2(_BLOCK_PAIRS / max(1, capacity)))
-    return int(min(4096, max(64, block)))
-
-
-__all__ = ["AUTO_BLOCK", "resolve_pair_block"]
+__all__: list[str] = []

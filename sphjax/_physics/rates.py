@@ -9,7 +9,8 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from .constants import SPHConstants
-from .pairs import _blocked, _Pairs, _table, resolve_pair_block
+from .execution import Execution, default_execution
+from .pairs import _blocked, _Pairs, _table
 from .terms import pair_data, sum_terms
 
 
@@ -23,14 +24,27 @@ def rate_columns(position, velocity, density, const: SPHConstants, hydro_z=None)
     return columns
 
 
-def compute_rates(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z=None):
+def compute_rates(
+    position,
+    velocity,
+    density,
+    idx,
+    active,
+    mass,
+    is_fluid,
+    const,
+    hydro_z=None,
+    execution: Execution | None = None,
+):
     """Rates of change for every particle.
 
     position (N, 2) [m], velocity (N, 2) [m/s], density (N,) [kg/m^3], idx (N, K) neighbour
     indices, active (N,) bool, mass (N,) [kg/m], is_fluid (N,) bool (static NumPy).
     Returns (acceleration, density_rate, drift); boundary and inactive particles get zero
-    acceleration and drift. The pair sums run in blocks of ``const.pair_block`` particles.
+    acceleration and drift. ``execution``: how the pair sums run (default: the strategy of
+    JAX's default backend, ``default_execution``).
     """
+    execution = default_execution() if execution is None else execution
     columns = rate_columns(position, velocity, density, const, hydro_z)
     table, index = _table(position, active, is_fluid, mass, **columns)
 
@@ -39,8 +53,8 @@ def compute_rates(position, velocity, density, idx, active, mass, is_fluid, cons
         pairs = _Pairs(table, index, rows, idx_rows, const.support)
         return _pair_rates(pairs, const, gravity)
 
-    block = resolve_pair_block(const.pair_block, idx.shape[1])
-    return _blocked(block_rates, table, idx, block, const.row_devices)
+    block = execution.block_for(idx.shape[1])
+    return _blocked(block_rates, table, idx, block, execution.row_devices)
 
 
 def _pair_rates(pairs: _Pairs, const: SPHConstants, gravity):
