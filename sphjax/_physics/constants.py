@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from .._kernels import Kernel
+from .._kernel import Kernel
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,7 +50,7 @@ class SPHConstants:
 
 def constants_from_case(case) -> SPHConstants:
     """SPH constants resolved from a case's [solver] and [tank] sections."""
-    from .._kernels import get_kernel
+    from .._kernel import get_kernel
 
     s = case.solver
     return SPHConstants(
