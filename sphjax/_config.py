@@ -34,7 +34,9 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
+from sphjax._boundary import BOUNDARY_SCHEMES
 from sphjax._geometry import bed_elevation
+from sphjax._integrator import INTEGRATORS
 from sphjax._theory import (
     EXCURSION_TERMS,
     GRAVITY,
@@ -464,7 +466,10 @@ class Solver(_Section):
         cfl: Courant number of the time step [-], in (0, 0.5].
         integrator: time step, "symplectic" (SPHysics/DualSPHysics, two rate evaluations per
             step, second order) or "verlet" (DualSPHysics' Verlet: one evaluation per step,
-            about twice as fast, with an Euler step every 40 steps).
+            about twice as fast, with an Euler step every ``verlet_euler_every`` steps);
+            the values are the names in ``sphjax._integrator.INTEGRATORS``.
+        verlet_euler_every: steps between the Verlet scheme's Euler steps [-], >= 1
+            (DualSPHysics' ``VerletSteps``, default 40); used by "verlet" only.
         artificial_viscosity: Monaghan alpha [-], >= 0.
         laminar_viscosity: kinematic viscosity [m^2/s], >= 0.
         density_diffusion: delta-SPH coefficient delta [-], in [0, 1]; 0 = off.
@@ -497,7 +502,8 @@ class Solver(_Section):
         boundary: how wall and paddle particles get their density, "dynamic" (the dynamic
             boundary particles of SPHysics/DualSPHysics, Crespo et al. 2007: continuity) or
             "adami" (Adami, Hu & Adams 2012: the pressure of the fluid around them, with the
-            hydrostatic and paddle-acceleration correction); see ``sphjax._boundary``.
+            hydrostatic and paddle-acceleration correction); the values are the names in
+            ``sphjax._boundary.BOUNDARY_SCHEMES``.
     """
 
     SECTION: ClassVar[str] = "solver"
@@ -505,7 +511,8 @@ class Solver(_Section):
     h_factor: float = _field("float", 1.6, _interval(1.0, 2.5))
     sound_speed_coefficient: float = _field("float", 10.0, _interval(3.0, 100.0))
     cfl: float = _field("float", 0.2, _interval(0.0, 0.5, lo_open=True))
-    integrator: str = _field("str", "symplectic", _one_of("symplectic", "verlet"))
+    integrator: str = _field("str", "symplectic", _one_of(*INTEGRATORS))
+    verlet_euler_every: int = _field("int", 40, _interval(1))
     artificial_viscosity: float = _field("float", 0.01, _NON_NEGATIVE)
     laminar_viscosity: float = _field("float", 0.0, _NON_NEGATIVE, "m^2/s")
     density_diffusion: float = _field("float", 0.1, _FRACTION)
@@ -522,7 +529,7 @@ class Solver(_Section):
     gamma: float = _field("float", 7.0, _interval(1.0))
     max_density_deviation: float = _field("float", 0.3, _interval(0.0, 1.0, lo_open=True))
     max_escaped_fraction: float = _field("float", 0.01, _FRACTION)
-    boundary: str = _field("str", "dynamic", _one_of("dynamic", "adami"))
+    boundary: str = _field("str", "dynamic", _one_of(*BOUNDARY_SCHEMES))
 
 
 # --------------------------------------------------------------------------- case
@@ -594,17 +601,14 @@ class Case:
         if wavemaker.paddle_height is not None and wavemaker.paddle_height <= depth:
             rule = f"must be > tank.depth = {depth:g} [m] (the paddle must pierce the surface)"
             raise _fail("wavemaker.paddle_height", wavemaker.paddle_height, rule)
-        if self.solver.boundary == "adami":
-            # The first fluid particle sits dp/2 from a wall face; its kernel (support 2h)
-            # must find boundary particles all the way, or the fluid leaks through the wall.
-            need = math.ceil(2.0 * self.solver.h_factor - 0.5 - 1e-9)
-            if tank.boundary_layers < need:
-                rule = (
-                    f"solver.boundary = 'adami' needs >= {need} layers at solver.h_factor = "
-                    f"{self.solver.h_factor:g}, so that the walls fill the kernel support "
-                    f"(2 h = {2 * self.solver.h_factor:g} dp) of the fluid next to them"
-                )
-                raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
+        scheme = BOUNDARY_SCHEMES[self.solver.boundary].from_case(self.solver)
+        need, why = scheme.min_layers(self.solver.h_factor)
+        if tank.boundary_layers < need:
+            rule = (
+                f"solver.boundary = {scheme.name!r} needs >= {need} layers at solver.h_factor "
+                f"= {self.solver.h_factor:g}, {why}"
+            )
+            raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
         stroke = wavemaker.resolved_stroke(depth, self.solver.gravity)
         excursion = float(
             paddle_excursion(stroke, wavemaker.period, depth, wavemaker.order, self.solver.gravity)

@@ -13,6 +13,7 @@ from functools import partial
 import jax
 import jax.numpy as jnp
 
+from ._boundary import BOUNDARY_SCHEMES, DYNAMIC, BoundaryScheme
 from ._kernels import Kernel
 from ._parallel import row_sharded
 
@@ -25,8 +26,8 @@ class SPHConstants:
     b: Tait coefficient B = c0^2 rho0 / gamma [Pa]; gravity [m/s^2]; alpha: artificial
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
     epsilon [-]; shifting: particle-shifting coefficient A [-] (0 = off); shepard_every:
-    Shepard filter interval [steps] (0 = off); boundary: wall boundary condition,
-    "dynamic" or "adami" (``sphjax._boundary``); pair_block:
+    Shepard filter interval [steps] (0 = off); boundary: the wall boundary scheme, a
+    ``sphjax._boundary.BoundaryScheme`` (frozen, hashable; default dynamic); pair_block:
     particles per block of the pair sums (0 = all at once, ``AUTO_BLOCK`` = chosen from the
     neighbour-list capacity, see ``resolve_pair_block``); row_devices: local devices the
     rows of the pair sums are split over (``sphjax._parallel``; 1 = no split; "auto" is
@@ -46,7 +47,7 @@ class SPHConstants:
     shepard_every: int
     pair_block: int = 0
     shifting: float = 0.0
-    boundary: str = "dynamic"
+    boundary: BoundaryScheme = DYNAMIC
     row_devices: int = 1
 
     @property
@@ -371,7 +372,7 @@ def constants_from_case(case) -> SPHConstants:
         xsph=s.xsph,
         shepard_every=s.shepard_every,
         shifting=s.shifting,
-        boundary=s.boundary,
+        boundary=BOUNDARY_SCHEMES[s.boundary].from_case(s),
         pair_block=AUTO_BLOCK if s.pair_block == "auto" else int(s.pair_block),
     )
 

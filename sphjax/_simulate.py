@@ -20,12 +20,16 @@ import numpy as np
 from ._adjoint import rates_function
 from ._driver import ChunkLoop, run_chunks
 from ._geometry import Layout, build_layout
-from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
+from ._integrator import INTEGRATORS
+from ._model import FlumeModel
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
 from ._observe import make_observer
 from ._parallel import resolve_row_devices
 from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
+from ._piston import RigidPiston
+from ._state import OK, STATUS_MESSAGES, SPHState
 from ._theory import paddle_excursion
+from ._treatments import Health
 from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
 
 
@@ -54,6 +58,7 @@ class Setup:
     observe: Any
     params: WavemakerParams
     dtype: Any
+    model: Any = None  # the ``FlumeModel`` the step functions were built on
     # The initial neighbour list and the compiled chunks (by records per chunk and list
     # structure), shared by every run of this set-up and by copies made with
     # ``dataclasses.replace`` for other wavemaker parameters: such runs compile once.
@@ -143,17 +148,15 @@ def prepare(
         case.solver.neighbor_capacity,
         batch_axis=batch_axis,
     )
-    init_fn, step_fn, refresh_fn = INTEGRATORS[case.solver.integrator](
+    health = Health(
         layout,
-        const,
-        dt,
-        search,
+        const.rho0,
         case.solver.max_density_deviation,
-        dtype,
-        max_escaped_fraction=case.solver.max_escaped_fraction,
-        rates_fn=rates_fn,
-        paddle_law=law,
+        case.solver.max_escaped_fraction,
     )
+    model = FlumeModel(layout, const, search, RigidPiston(law), health, dtype, rates_fn=rates_fn)
+    integrator = INTEGRATORS[case.solver.integrator].from_case(case.solver)
+    init_fn, step_fn, refresh_fn = integrator.build(model, dt)
     observe = make_observer(
         layout,
         const,
@@ -176,6 +179,7 @@ def prepare(
         observe,
         params,
         dtype,
+        model=model,
     )
 
 

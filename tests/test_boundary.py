@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 import sphjax
-from sphjax._boundary import BOUNDARY_CONDITIONS, adami_wall_density
+from sphjax._boundary import BOUNDARY_SCHEMES, adami_wall_density
 from sphjax._config import Solver
 from sphjax._geometry import FLUID, PADDLE, WALL
-from sphjax._integrator import ESCAPED, OK
 from sphjax._physics import pressure
 from sphjax._simulate import prepare, simulate
+from sphjax._state import ESCAPED, OK
 
 RHO0, G = 1000.0, 9.81
 
@@ -38,7 +38,7 @@ def test_config_and_module_list_the_same_conditions():
     assert Solver().boundary == "dynamic"
     with pytest.raises(ValueError, match=r"solver\.boundary.*'slip'.*adami"):
         _case("slip")
-    for name in BOUNDARY_CONDITIONS:
+    for name in BOUNDARY_SCHEMES:
         assert _case(name).solver.boundary == name
 
 
@@ -150,3 +150,4 @@ def test_paddle_acceleration_is_the_derivative_of_its_velocity_through_the_ramp(
     sigma = 2 * np.pi / 1.5
     late = t > 3.0
     np.testing.assert_allclose(a[late], -0.1 * sigma**2 * np.sin(sigma * t[late] + 0.3), atol=1e-12)
+
