@@ -502,8 +502,9 @@ class Solver(_Section):
         boundary: how wall and paddle particles get their density, "dynamic" (the dynamic
             boundary particles of SPHysics/DualSPHysics, Crespo et al. 2007: continuity) or
             "adami" (Adami, Hu & Adams 2012: the pressure of the fluid around them, with the
-            hydrostatic and paddle-acceleration correction); the values are the names in
-            ``sphjax._boundary.BOUNDARY_SCHEMES``.
+            hydrostatic and paddle-acceleration correction) or "repulsive" (Monaghan & Kos
+            1999: a force normal to the wall from its first layer); the values are the names
+            in ``sphjax._boundary.BOUNDARY_SCHEMES``.
     """
 
     SECTION: ClassVar[str] = "solver"

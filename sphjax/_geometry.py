@@ -29,6 +29,10 @@ class Layout:
         far below the flume so they never interact with it.
     domain_lo, domain_hi: corners of the region [m] a fluid particle must stay inside.
     box_lo, box_size: the neighbour-search box [m] (domain and graveyard).
+    normal: unit normal (N, 2) of each boundary particle's wall face, pointing into the
+        fluid (zero for fluid particles).
+    behind: distance (N,) [m] of each boundary particle behind its wall face (dp/2 for the
+        first layer; zero for fluid particles).
     """
 
     position: np.ndarray
@@ -42,6 +46,8 @@ class Layout:
     box_size: np.ndarray
     dp: float
     depth: float
+    normal: np.ndarray | None = None
+    behind: np.ndarray | None = None
 
     @property
     def n_particles(self) -> int:
@@ -137,9 +143,10 @@ def build_layout(
     # Bed (flat part, under the paddle's whole excursion) and beach.
     x_left = -(max_excursion + (layers + 1) * dp)
     x_right = length + (layers + 0.5) * dp
-    walls = []
+    walls, faces = [], []  # faces: (a point on the face, its normal) of each group of walls
     x_flat_end = x_right if slope is None else x_beach
     walls.append(_layers_along((x_left, -depth), (x_flat_end, -depth), dp, layers, (0.0, 1.0)))
+    faces.append(((x_left, -depth), (0.0, 1.0)))
     z_end = -depth
     if slope is not None:
         x_top = min(length, x_beach + (wall_top + depth) / slope)
@@ -148,16 +155,29 @@ def build_layout(
         beach = _layers_along((x_beach, -depth), (x_top, z_end), dp, layers, normal)
         walls[0] = _drop_near(walls[0], beach, 0.5 * dp, around_x=x_beach, reach=layers * dp)
         walls.append(beach)
+        faces.append(((x_beach, -depth), normal))
         if x_top < length:  # beach reaches the wall top before the end wall: flat crest
             walls.append(_layers_along((x_top, z_end), (x_right, z_end), dp, layers, (0, 1)))
+            faces.append(((x_top, z_end), (0.0, 1.0)))
     if z_end < wall_top:  # end wall, from the bed at x = length up to its top
         walls.append(_layers_along((length, wall_top), (length, z_end), dp, layers, (-1.0, 0.0)))
+        faces.append(((length, wall_top), (-1.0, 0.0)))
     wall = np.concatenate(walls)
     # Paddle: faces +x at x = 0, from the bed to its top.
     paddle = _layers_along(
         (0.0, -depth + 0.5 * dp), (0.0, -depth + paddle_height), dp, layers, (1.0, 0.0)
     )
+    faces.append(((0.0, -depth), (1.0, 0.0)))
     position = np.concatenate([fluid, wall, paddle])
+    normal = np.concatenate(
+        [np.zeros_like(fluid)]
+        + [np.broadcast_to(n, g.shape) for g, (_, n) in zip([*walls, paddle], faces, strict=True)]
+    )
+    face_point = np.concatenate(
+        [np.zeros_like(fluid)]
+        + [np.broadcast_to(p, g.shape) for g, (p, _) in zip([*walls, paddle], faces, strict=True)]
+    )
+    behind = np.sum((face_point - position) * normal, axis=1)
     kind = np.concatenate(
         [np.full(len(fluid), FLUID), np.full(len(wall), WALL), np.full(len(paddle), PADDLE)]
     ).astype(np.int8)
@@ -186,4 +206,6 @@ def build_layout(
         box_size=box_hi - box_lo,
         dp=dp,
         depth=depth,
+        normal=normal.astype(float),
+        behind=behind,
     )

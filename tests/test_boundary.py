@@ -151,3 +151,89 @@ def test_paddle_acceleration_is_the_derivative_of_its_velocity_through_the_ramp(
     late = t > 3.0
     np.testing.assert_allclose(a[late], -0.1 * sigma**2 * np.sin(sigma * t[late] + 0.3), atol=1e-12)
 
+
+def _still_tank(boundary, layers=2):
+    return sphjax.Case.from_dict(
+        {
+            "tank": {"length": 0.6, "depth": 0.2, "dp": 0.02, "boundary_layers": layers},
+            "gauges": {"x": [0.3]},
+            "probes": {"points": [[0.3, -0.16]]},
+            "run": {"t_end": 0.6, "output_dt": 0.05, "progress": False},
+            "solver": {"boundary": boundary},
+        }
+    )
+
+
+def test_boundary_schemes_are_registered_objects_in_the_constants():
+    from sphjax._boundary import Adami, Dynamic, Repulsive
+    from sphjax._physics import constants_from_case
+
+    for name, cls in [("dynamic", Dynamic), ("adami", Adami), ("repulsive", Repulsive)]:
+        const = constants_from_case(_case(name))
+        assert BOUNDARY_SCHEMES[name] is cls and const.boundary == cls()
+        hash(const)  # a static jit argument
+    assert Repulsive().min_layers(1.6)[0] == 1 and not Repulsive.walls_in_sums
+
+
+def test_wall_normals_point_into_the_fluid_from_the_first_layer():
+    layout = prepare(_case("repulsive", layers=2)).layout
+    wall = layout.kind != FLUID
+    np.testing.assert_allclose(np.linalg.norm(layout.normal[wall], axis=1), 1.0)
+    np.testing.assert_allclose(np.unique(np.round(layout.behind[wall] / layout.dp, 6)), [0.5, 1.5])
+    bed = (
+        wall & (layout.position[:, 1] < -layout.depth) & (np.abs(layout.position[:, 0] - 0.3) < 0.2)
+    )
+    np.testing.assert_array_equal(layout.normal[bed], [[0.0, 1.0]] * int(bed.sum()))
+    paddle = layout.kind == PADDLE
+    np.testing.assert_array_equal(layout.normal[paddle], [[1.0, 0.0]] * int(paddle.sum()))
+
+
+def test_a_still_tank_with_repulsive_walls_stays_near_hydrostatic():
+    """0.6 s of the still tank of ``test_solver_options_keep_a_still_tank_hydrostatic``
+    (0.2 m deep, dp = 0.02 m, h = 1.6 dp) with Monaghan & Kos (1999) repulsive walls.
+
+    Measured: the probe 0.04 m above the bed reads rho g (0.16 m) + 9.8 %, the rms speed is
+    4.7 % and the largest 14.6 % of sqrt(g d), none escaping. The dynamic walls meet 5 %, 2 %
+    and 10 % there; these do not: the fluid starts a spacing from the first wall layer, not
+    at the gap where the wall force balances the pressure of the truncated kernel, and the
+    start-up (the bottom rows lifted by up to 0.5 dp and pushed in from the side walls) has
+    not settled by 0.6 s. The bounds here hold what was measured, with a margin.
+    """
+    result = simulate(prepare(_still_tank("repulsive")))
+    assert result.facts["complete"] and result.facts["n_escaped"] == 0
+    p = result.records["p"][-4:, 0].mean()
+    assert p == pytest.approx(RHO0 * G * 0.16, rel=0.15)
+    n = result.setup.layout.n_fluid
+    speed = np.linalg.norm(np.asarray(result.state.velocity)[:n], axis=1)
+    assert np.sqrt(np.mean(speed**2)) < 0.06 * np.sqrt(G * 0.2)
+    assert speed.max() < 0.2 * np.sqrt(G * 0.2)
+
+
+def test_dam_break_front_with_repulsive_walls_follows_martin_and_moyce():
+    """The validation's quick dam break (a = 0.1 m, dp = a / 20) with repulsive walls, at
+    c0 = 10 sqrt(g 2a) instead of the validation's 20: the wall force A = 0.01 c^2 / h grows
+    with c0^2, and at 20 it lifts the column 4 dp off the bed at release and shoots its foot
+    ahead (front RMS error 24 %, the time shift at its 0.3 limit). At 10: the surge front's
+    RMS relative error against Martin & Moyce (1952), n^2 = 2, over 0.84 <= T <= 3.33 after
+    the best time shift, is 6.2 % (the quick validation's tolerance: 15 %), with the shift
+    at +0.30, the limit: the front runs ahead of the experiment's (18.1 % unshifted)."""
+    import math
+
+    from sphjax._validation import _dam_break as dam
+
+    case = dam.build_case("quick").with_overrides(
+        {
+            "solver.boundary": "repulsive",
+            "solver.sound_speed_coefficient": 10.0,
+            "run.progress": False,
+        }
+    )
+    result = simulate(prepare(case))
+    assert result.facts["complete"] and result.facts["n_escaped"] == 0
+    t, x = dam.front_positions(result)
+    t_sph = math.sqrt(dam.N2) * t * math.sqrt(G / dam.WIDTH)
+    t_ref, z_ref = dam.load_reference()
+    window = (t_ref >= dam.T_RANGE[0] - 1e-9) & (t_ref <= dam.T_RANGE[1] + 1e-9)
+    shift, rms = dam.best_shift(t_sph, x / dam.WIDTH, t_ref[window], z_ref[window])
+    assert abs(shift) <= dam.MAX_SHIFT
+    assert 100 * rms < dam.SETTINGS["quick"]["tolerance"]

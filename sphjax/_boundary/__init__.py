@@ -1,11 +1,13 @@
 """Wall boundary schemes, one module per option, registered in ``BOUNDARY_SCHEMES``.
 
-``solver.boundary`` names one: "dynamic" (``dynamic.Dynamic``), "adami" (``adami.Adami``).
+``solver.boundary`` names one: "dynamic" (``dynamic.Dynamic``), "adami" (``adami.Adami``),
+"repulsive" (``repulsive.Repulsive``).
 """
 
 from ._base import BOUNDARY_SCHEMES, BoundaryScheme, register
 from .adami import Adami, adami_wall_density
 from .dynamic import DYNAMIC, Dynamic
+from .repulsive import Repulsive
 
 __all__ = [
     "BOUNDARY_SCHEMES",
@@ -13,6 +15,7 @@ __all__ = [
     "Adami",
     "BoundaryScheme",
     "Dynamic",
+    "Repulsive",
     "adami_wall_density",
     "register",
 ]
