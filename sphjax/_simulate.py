@@ -20,12 +20,16 @@ import numpy as np
 from ._adjoint import rates_function
 from ._driver import ChunkLoop, run_chunks
 from ._geometry import Layout, build_layout
-from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
+from ._integrator import INTEGRATORS
+from ._model import FlumeModel
 from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
 from ._observe import make_observer
 from ._physics import Execution, SPHConstants, constants_from_case, stable_time_step
 from ._physics.execution import platform_execution
+from ._piston import RigidPiston
+from ._state import OK, STATUS_MESSAGES, SPHState
 from ._theory import paddle_excursion
+from ._treatments import Health
 from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
 
 
@@ -57,6 +61,7 @@ class Setup:
     # How the pair sums run: chosen for the default backend, overridden by the case's
     # solver.pair_block and solver.row_devices.
     execution: Execution = Execution()
+    model: Any = None  # the ``FlumeModel`` the step functions were built on
     # The initial neighbour list and the compiled chunks (by records per chunk and list
     # structure), shared by every run of this set-up and by copies made with
     # ``dataclasses.replace`` for other wavemaker parameters: such runs compile once.
@@ -147,18 +152,18 @@ def prepare(
         case.solver.neighbor_capacity,
         batch_axis=batch_axis,
     )
-    init_fn, step_fn, refresh_fn = INTEGRATORS[case.solver.integrator](
+    health = Health(
         layout,
-        const,
-        dt,
-        search,
+        const.rho0,
         case.solver.max_density_deviation,
-        dtype,
-        max_escaped_fraction=case.solver.max_escaped_fraction,
-        rates_fn=rates_fn,
-        paddle_law=law,
-        execution=execution,
+        case.solver.max_escaped_fraction,
     )
+    model = FlumeModel(
+        layout, const, search, RigidPiston(law), health, dtype,
+        rates_fn=rates_fn, execution=execution,
+    )  # fmt: skip
+    integrator = INTEGRATORS[case.solver.integrator].from_case(case.solver)
+    init_fn, step_fn, refresh_fn = integrator.build(model, dt)
     observe = make_observer(
         layout,
         const,
@@ -182,6 +187,7 @@ def prepare(
         params,
         dtype,
         execution,
+        model=model,
     )
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from .._boundary import BOUNDARY_SCHEMES, DYNAMIC, BoundaryScheme
 from .._kernel import Kernel
 
 
@@ -16,9 +17,10 @@ class SPHConstants:
     b: Tait coefficient B = c0^2 rho0 / gamma [Pa]; gravity [m/s^2]; alpha: artificial
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
     epsilon [-]; shifting: particle-shifting coefficient A [-] (0 = off); shepard_every:
-    Shepard filter interval [steps] (0 = off); boundary: wall boundary condition,
-    "dynamic" or "adami" (``sphjax._boundary``). How the pair sums run (blocks, devices) is
-    not physics: see ``sphjax._physics.execution.Execution``.
+    Shepard filter interval [steps] (0 = off); boundary: the wall boundary
+    scheme, a ``sphjax._boundary.BoundaryScheme`` (frozen, hashable; default dynamic). How
+    the pair sums run (blocks, devices) is not physics: see
+    ``sphjax._physics.execution.Execution``.
     """
 
     kernel: Kernel
@@ -33,7 +35,7 @@ class SPHConstants:
     xsph: float
     shepard_every: int
     shifting: float = 0.0
-    boundary: str = "dynamic"
+    boundary: BoundaryScheme = DYNAMIC
 
     @property
     def b(self) -> float:
@@ -66,7 +68,7 @@ def constants_from_case(case) -> SPHConstants:
         xsph=s.xsph,
         shepard_every=s.shepard_every,
         shifting=s.shifting,
-        boundary=s.boundary,
+        boundary=BOUNDARY_SCHEMES[s.boundary].from_case(s),
     )
 
 
