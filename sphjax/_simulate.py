@@ -1,9 +1,9 @@
-"""Forward runs: a jitted ``lax.scan`` over chunks of steps, checked on the host after each chunk.
+"""Forward runs: the static set-up (``prepare``) and its chunk, a jitted ``lax.scan`` over
+records of steps, driven by the host loop of ``sphjax._engine`` (``simulate``).
 
-After every chunk the host checks (1) neighbour-list overflow: the list is re-allocated with
-more room and the chunk is redone from its start, so a run never continues on a wrong list;
-(2) the run's health (NaN, runaway density): the run stops, keeping every record before the
-failure, with the simulated time and the reason. Ctrl-C keeps the records computed so far.
+After every chunk the host checks neighbour-list overflow (re-allocate, redo the chunk) and
+the run's health (NaN, runaway density: stop, keeping every record before the failure, with
+the simulated time and the reason); Ctrl-C keeps the records computed so far.
 """
 
 from __future__ import annotations
@@ -18,13 +18,14 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._adjoint import rates_function
-from ._driver import ChunkLoop, run_chunks
+from ._engine import Program, run
+from ._facts import RunFacts
 from ._geometry import Layout, build_layout
-from ._integrator import INTEGRATORS, OK, STATUS_MESSAGES, SPHState
-from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_search
+from ._integrator import INTEGRATORS, SPHState
+from ._neighbors import NeighborSearch, make_neighbor_search
 from ._observe import make_observer
 from ._parallel import resolve_row_devices
-from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
+from ._physics import SPHConstants, constants_from_case, stable_time_step
 from ._theory import paddle_excursion
 from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
 
@@ -205,12 +206,13 @@ def make_chunk(setup: Setup, outputs_per_chunk: int):
 
 @dataclasses.dataclass
 class RunResult:
-    """Raw result of a forward run: observation records and run facts."""
+    """Raw result of a forward run: times [s], observation records {name: (T, ...)} and run
+    facts (``RunFacts``; a plain dict of the same keys for a run loaded from a file)."""
 
     setup: Setup
     times: np.ndarray
     records: dict
-    facts: dict
+    facts: RunFacts | dict
     snapshots: list = dataclasses.field(default_factory=list)
     state: Any = None
 
@@ -276,8 +278,7 @@ def simulate(
     progress = case.run.progress if progress is None else progress
     snap_dt = case.run.snapshot_dt
     snapshot_every = round(snap_dt / case.run.output_dt) if snap_dt else None
-    size = _chunk_size(setup, snapshot_every)
-    wall0 = time.perf_counter()
+    started = time.perf_counter()
 
     nbrs = setup.cache.get("initial_neighbors")
     if nbrs is None:  # jax-md's list carries new static functions per allocation: keep one
@@ -286,94 +287,23 @@ def simulate(
     state = jax.jit(setup.init_fn)(nbrs, params)
     if initial_velocity is not None:
         state = _set_fluid_velocity(setup, state, nbrs, params, initial_velocity)
-    # Jitted: evaluated op by op, the first record cost more than compiling it (4.0 s against
-    # 0.8 s for the tiny flume on the 2-core machine).
-    observe0 = setup.cache.setdefault("observe", jax.jit(setup.observe))
-    records = [jax.tree.map(lambda a: np.asarray(a)[None], observe0(state, params, 0.0))]
     snapshots = [_snapshot(setup, state)] if snapshot_every else []
-    compiled: dict = {}  # the ahead-of-time compiled chunk for the current list layout
-    compile_s = 0.0
 
-    def ready(carry):
-        # Compile separately, so that the throughput excludes it; one program per layout.
-        nonlocal compile_s
-        args = (*carry, params)
-        key = (size, jax.tree_util.tree_structure(args), *map(jax.typeof, jax.tree.leaves(args)))
-        if key not in setup.cache:
-            t_compile = time.perf_counter()
-            setup.cache[key] = make_chunk(setup, size).lower(*args).compile()
-            compile_s += time.perf_counter() - t_compile
-        compiled["chunk"] = setup.cache[key]
-
-    def advance(carry):
-        new_state, new_nbrs, obs = compiled["chunk"](*carry, params)
-        return (new_state, new_nbrs), obs
-
-    def reallocate(carry):
-        state, nbrs = carry
-        old = capacity(nbrs)
-        base = capacity(setup.search.allocate(state.position))
-        extra = max(0, math.ceil(1.5 * old) - base)
-        nbrs = setup.search.allocate(state.position, extra_capacity=extra)
-        return jax.jit(setup.refresh_fn)(state, nbrs, params), nbrs
-
-    def failure(carry):
-        code = int(carry[0].status)
-        if code == OK:
-            return None
-        fail_step = int(carry[0].fail_step)
-        return fail_step, (
-            f"blow-up at t = {fail_step * setup.dt:.4f} s (step {fail_step}): "
-            f"{STATUS_MESSAGES[code]}"
-        )
-
-    def after_chunk(carry, done):
+    def after_chunk(state, done):
         if snapshot_every and done % snapshot_every == 0:
-            snapshots.append(_snapshot(setup, carry[0]))
+            snapshots.append(_snapshot(setup, state))
 
-    n = setup.layout.n_particles
-    loop = ChunkLoop(
-        n_outputs=setup.n_outputs,
-        size=size,
-        steps_per_output=setup.steps_per_output,
-        output_dt=case.run.output_dt,
-        t_end=case.run.t_end,
-        particle_steps_per_step=n,
-        advance=advance,
-        overflowed=lambda carry: bool(did_overflow(carry[1])),
-        reallocate=reallocate,
-        failure=failure,
-        take=lambda obs, keep: jax.tree.map(lambda a: np.asarray(a)[:keep], obs),
-        ready=ready,
-        after_chunk=after_chunk,
+    # Jitted: evaluated op by op, the first record cost more than compiling it.
+    observe0 = setup.cache.setdefault("observe", jax.jit(setup.observe))
+    size = _chunk_size(setup, snapshot_every)
+    program = Program(
+        setup,
+        size,
+        make_chunk(setup, size),
+        observe=lambda state, params: observe0(state, params, 0.0),
+        refresh=jax.jit(setup.refresh_fn),
     )
-    run = run_chunks(loop, (state, nbrs), progress)
-    (state, nbrs), records = run.carry, records + run.records
-    status, reason, n_realloc = run.status, run.reason, run.n_reallocations
-    stepping_s = run.stepping_s
-    wall = time.perf_counter() - wall0
-    recs = {k: np.concatenate([r[k] for r in records]) for k in records[0]}
-    n_records = len(recs["paddle_x"])
-    n_steps = (n_records - 1) * setup.steps_per_output
-    escaped = int(np.sum(~np.asarray(state.active)))
-    facts = {
-        "complete": status == "complete",
-        "status": status,
-        "status_reason": reason,
-        "n_particles": n,
-        "n_fluid": setup.layout.n_fluid,
-        "n_boundary": setup.layout.n_boundary,
-        "n_steps": n_steps,
-        "dt": setup.dt,
-        "wall_time_s": wall,
-        "compile_time_s": compile_s,
-        "stepping_time_s": stepping_s,
-        "particle_steps_per_s": n * n_steps / max(stepping_s, 1e-9),
-        "neighbor_capacity": capacity(nbrs),
-        "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
-        "row_devices": setup.const.row_devices,
-        "neighbor_reallocations": n_realloc,
-        "n_escaped": escaped,
-    }
-    times = np.arange(n_records) * setup.steps_per_output * setup.dt
-    return RunResult(setup, times, recs, facts, snapshots, state)
+    out = run(
+        program, state, nbrs, params, started=started, progress=progress, after_chunk=after_chunk
+    )
+    return RunResult(setup, out.times, out.records, out.facts, snapshots, out.state)

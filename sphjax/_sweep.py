@@ -34,11 +34,9 @@ import xarray as xr
 
 from ._analysis import steady_height
 from ._config import RESOLVED_WAVEMAKER_KEYS, Case, load_case
-from ._driver import ChunkLoop, run_chunks
-from ._integrator import OK, STATUS_MESSAGES
-from ._neighbors import MEMBER_AXIS, capacity, did_overflow
-from ._output import VARIABLES, _attr, _versions, record_coords
-from ._physics import resolve_pair_block
+from ._engine import Program, progress_bar, run
+from ._neighbors import MEMBER_AXIS
+from ._output import VARIABLES, _versions, record_coords
 from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
 from ._theory import EXCURSION_TERMS, paddle_excursion, piston_stroke
 from ._wavemaker import WavemakerParams
@@ -221,7 +219,7 @@ def _run_batch(
         case = case.with_overrides({"solver.row_devices": 1})
     prog = _program(case, max_stroke, min_period, max_period)
     setup = prog.setup
-    dtype, search, spo = setup.dtype, setup.search, setup.steps_per_output
+    dtype, search = setup.dtype, setup.search
     n_members = len(periods)
     n_batch = math.ceil(n_members / n_dev) * n_dev
     pad = n_batch - n_members
@@ -243,99 +241,31 @@ def _run_batch(
         def place(tree):
             return jax.device_put(tree, devices[0])
 
-    size, chunk, init, refresh, observe, rebuild = prog.size, *prog.fns
-    wall0 = time.perf_counter()
-
+    chunk, init, refresh, observe, rebuild = prog.fns
+    started = time.perf_counter()
     params = place(params)
     nbrs1 = search.allocate(jnp.asarray(setup.layout.position, dtype))
     nbrs = place(jax.tree.map(lambda a: jnp.broadcast_to(a, (n_batch,) + a.shape), nbrs1))
     state = place(init(nbrs, params))  # every leaf batch-sharded: one chunk compile
-    records = [jax.tree.map(lambda a: np.asarray(a)[:n_members, None], observe(state, params))]
-    compile_s, failed = None, None
-
-    def advance(carry):
-        nonlocal compile_s
-        t_chunk = time.perf_counter()
-        new_state, new_nbrs, obs = chunk(*carry, params)
-        if compile_s is None:  # the first call compiles (one program for the whole batch)
-            jax.block_until_ready(new_state.status)
-            compile_s = time.perf_counter() - t_chunk
-        return (new_state, new_nbrs), obs
-
-    def reallocate(carry):  # every member on one bigger shared list
-        state, nbrs = carry
-        old = capacity(nbrs)
-        pos = np.asarray(state.position)[:n_members]
-        bases = [capacity(search.allocate(jnp.asarray(p))) for p in pos]
-        k = int(np.argmax(bases))
-        extra = max(0, math.ceil(1.5 * old) - bases[k])
-        template = search.allocate(jnp.asarray(pos[k]), extra_capacity=extra)
-        nbrs = place(rebuild(state.position, template))
-        return place(refresh(state, nbrs, params)), nbrs
-
-    def failure(carry):
-        nonlocal failed
-        codes = np.asarray(carry[0].status)[:n_members]
-        if np.all(codes == OK):
-            return None
-        fail_steps = np.asarray(carry[0].fail_step)[:n_members]
-        bad = np.flatnonzero(codes != OK)
-        failed = int(bad[np.argmin(fail_steps[bad])])
-        fail_step = int(fail_steps[failed])
-        return fail_step, (
-            f"sweep member {labels[failed]}: blow-up at t = {fail_step * setup.dt:.4f} s "
-            f"(step {fail_step}): {STATUS_MESSAGES[int(codes[failed])]}"
-        )
-
-    n = setup.layout.n_particles
-    loop = ChunkLoop(
-        n_outputs=setup.n_outputs,
-        size=size,
-        steps_per_output=spo,
-        output_dt=case.run.output_dt,
-        t_end=case.run.t_end,
-        particle_steps_per_step=n * n_members,
-        advance=advance,
-        overflowed=lambda carry: bool(np.any(np.asarray(did_overflow(carry[1])))),
-        reallocate=reallocate,
-        failure=failure,
-        take=lambda obs, keep: jax.tree.map(lambda a: np.asarray(a)[:n_members, :keep], obs),
-        label=f"{n_members} member{'s' * (n_members > 1)}, ",
+    program = Program(
+        setup,
+        prog.size,
+        chunk,
+        observe=observe,
+        refresh=lambda state, nbrs, params: place(refresh(state, nbrs, params)),
+        labels=tuple(labels),
+        # Every member on the one bigger list: each rebuilt from its own positions.
+        spread=lambda state, template: place(rebuild(state.position, template)),
+        rate_prefix=f"{n_members} member{'s' * (n_members > 1)}, ",
     )
-    run = run_chunks(loop, (state, nbrs), progress)
-    (state, nbrs), records = run.carry, records + run.records
-    status, reason, n_realloc = run.status, run.reason, run.n_reallocations
-    wall = time.perf_counter() - wall0
-    recs = {k: np.concatenate([r[k] for r in records], axis=1) for k in records[0]}
-    n_records = recs["paddle_x"].shape[1]
-    n_steps = (n_records - 1) * spo
-    facts = {
-        "complete": status == "complete",
-        "status": status,
-        "status_reason": reason,
-        "failed_member": -1 if failed is None else failed,
-        "n_members": n_members,
-        "n_particles": n,
-        "n_fluid": setup.layout.n_fluid,
-        "n_boundary": setup.layout.n_boundary,
-        "n_steps": n_steps,
-        "dt": setup.dt,
-        "steps_per_output": spo,
-        "wall_time_s": wall,
-        "compile_time_s": compile_s or 0.0,
-        "particle_steps_per_s": n * n_members * n_steps / max(wall - (compile_s or 0.0), 1e-9),
-        "neighbor_capacity": capacity(nbrs),
-        "pair_block": resolve_pair_block(setup.const.pair_block, capacity(nbrs)),
-        "row_devices": setup.const.row_devices,
-        "neighbor_reallocations": n_realloc,
-        "n_devices": n_dev,
-        "n_escaped": int(np.sum(~np.asarray(state.active)[:n_members])),
-        "h_m": setup.const.h,
-        "c0_m_s": setup.const.c0,
-        **_versions(),
-    }
-    times = np.arange(n_records) * spo * setup.dt
-    return {"times": times, "records": recs, "facts": facts}
+    out = run(program, state, nbrs, params, started=started, progress=progress)
+    facts = dataclasses.replace(
+        out.facts,
+        steps_per_output=setup.steps_per_output,
+        n_devices=n_dev,
+        versions=tuple(_versions().items()),
+    )
+    return {"times": out.times, "records": out.records, "facts": facts}
 
 
 def _sweep_task(
@@ -404,11 +334,7 @@ def _run_dask(
                 pure=False,
             )
         )
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=n_members, unit="member", desc="sweep members")
+    bar = progress_bar(n_members, progress, "sweep members", "{n}/{total} members")
     sizes = {f.key: len(periods[a : a + per_task]) for f, a in zip(futures, starts, strict=True)}
     try:
         for future in distributed.as_completed(futures):
@@ -428,24 +354,31 @@ def _run_dask(
         k: np.concatenate([p["records"][k][:, :n_records] for p in parts])
         for k in parts[0]["records"]
     }
-    facts = dict(parts[0]["facts"])
-    failed = [(i, p) for i, p in enumerate(parts) if p["facts"]["status"] != "complete"]
-    if failed:
-        first = min(failed, key=lambda ip: len(ip[1]["times"]))
-        facts["status"] = first[1]["facts"]["status"]
-        facts["status_reason"] = first[1]["facts"]["status_reason"]
-        facts["complete"] = False
-        offset = sum(len(p["records"]["paddle_x"]) for p in parts[: first[0]])
-        facts["failed_member"] = offset + first[1]["facts"]["failed_member"]
-    for key in ("compile_time_s", "neighbor_capacity"):
-        facts[key] = max(p["facts"][key] for p in parts)
-    facts["neighbor_reallocations"] = sum(p["facts"]["neighbor_reallocations"] for p in parts)
-    facts["n_steps"] = (n_records - 1) * facts["steps_per_output"]
-    facts["n_members"] = n_members
-    facts["n_escaped"] = sum(p["facts"]["n_escaped"] for p in parts)
-    facts["n_tasks"] = len(parts)
-    facts["n_workers"] = n_workers
-    facts["members_per_task"] = per_task
+    facts = [p["facts"] for p in parts]
+    merged = {}
+    failed = [i for i, f in enumerate(facts) if f.status != "complete"]
+    if failed:  # the task that stopped first, and its member counted over the tasks
+        first = min(failed, key=lambda i: len(parts[i]["times"]))
+        offset = sum(f.n_members for f in facts[:first])
+        merged.update(
+            complete=False,
+            status=facts[first].status,
+            status_reason=facts[first].status_reason,
+            failed_member=offset + facts[first].failed_member,
+        )
+    facts = dataclasses.replace(
+        facts[0],
+        **merged,
+        compile_time_s=max(f.compile_time_s for f in facts),
+        neighbor_capacity=max(f.neighbor_capacity for f in facts),
+        neighbor_reallocations=sum(f.neighbor_reallocations for f in facts),
+        n_steps=(n_records - 1) * facts[0].steps_per_output,
+        n_members=n_members,
+        n_escaped=sum(f.n_escaped for f in facts),
+        n_tasks=len(parts),
+        n_workers=n_workers,
+        members_per_task=per_task,
+    )
     return {"times": parts[0]["times"][:n_records], "records": records, "facts": facts}
 
 
@@ -523,7 +456,7 @@ def _dataset(
         "title": f"sphjax wave-flume sweep: {case.name}",
         "configuration": json.dumps(base, indent=2),
         "swept_keys": ", ".join(swept),
-        **{k: _attr(v) for k, v in facts.items()},
+        **facts.attrs(),
         "max_stroke_m": max_stroke,
         "min_period_s": min_period,
         "max_period_s": max_period,
@@ -629,13 +562,14 @@ def sweep(
             progress=progress,
             devices=devices,
         )
-    run["facts"]["wall_time_s"] = time.perf_counter() - wall0
-    run["facts"]["scheduler"] = scheduler or "local"
+    run["facts"] = dataclasses.replace(
+        run["facts"], wall_time_s=time.perf_counter() - wall0, scheduler=scheduler or "local"
+    )
     ds = _dataset(case, periods, name, values, grid, run, max_stroke, min_period, max_period)
     facts = run["facts"]
-    if facts["status"] == "failed":
-        raise SimulationError(facts["status_reason"], ds)
-    if facts["status"] == "interrupted":
+    if facts.status == "failed":
+        raise SimulationError(facts.status_reason, ds)
+    if facts.status == "interrupted":
         warnings.warn(
             f"sweep interrupted at t = {float(ds.time[-1]):.3f} s: returning the records so far",
             stacklevel=2,

@@ -3,6 +3,7 @@ unsharded, Dask equals local, neighbour overflow in a batch, argument errors, th
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import re
@@ -15,6 +16,7 @@ import pytest
 import xarray as xr
 
 import sphjax
+from sphjax._facts import RunFacts
 from sphjax._observe import OBSERVATION_NAMES
 from sphjax._simulate import prepare, simulate
 from sphjax._sweep import sweep
@@ -288,7 +290,10 @@ def test_height_sweep_converts_per_period_and_measures_heights(monkeypatch):
         records = {"eta": np.repeat(eta[:, :, None], n_g, axis=2)}
         records.update({k: np.zeros((n, n_t, 1)) for k in ("u", "w", "p")})
         records.update({k: np.zeros((n, n_t)) for k in COMPARED[4:]})
-        facts = {"status": "complete", "complete": True, "status_reason": "", "n_members": n}
+        fields = dataclasses.fields(RunFacts)
+        required = [f.name for f in fields if f.default is dataclasses.MISSING]
+        facts = dict.fromkeys(required, 0) | {"complete": True, "status": "complete"}
+        facts = RunFacts(**facts | {"status_reason": "", "n_members": n})
         return {"times": t, "records": records, "facts": facts}
 
     monkeypatch.setattr(sw, "_run_batch", fake_run_batch)
