@@ -140,8 +140,11 @@ def calibrate(
     rule for the rates, ``make_rollout(adjoint="pair_symmetric")``, unless particle shifting is
     on); optimizer: an optax
     transformation over log-stroke (default ``optax.sgd(1.0)``); max_stroke: upper limit [m]
-    (default: 3x the largest starting stroke, and at most the tank length); window: measurement
-    window (t0, t1) [s] (default: each member's steady window).
+    (default: the case's ``wavemaker.max_stroke``, else 3x the largest starting stroke, and at
+    most the tank length); window: measurement window (t0, t1) [s] (default: each member's
+    steady window). The tank and time step are sized for max_stroke and the periods; a case
+    that states ``wavemaker.min_period`` / ``max_period`` must hold the periods (else a
+    ``ValueError`` names the key), and is then sized for its own envelope.
     """
     from ._api import _as_case
 
@@ -175,11 +178,31 @@ def calibrate(
     )
     if np.any(start <= 0):
         raise ValueError(f"stroke0 = {stroke0!r}: must be positive [m]")
-    max_stroke = (
-        min(3.0 * float(start.max()), case.tank.length) if max_stroke is None else max_stroke
-    )
+    wm = case.wavemaker
+    # The stroke's upper limit is the room the paddle has: the argument, else the case's
+    # envelope (``wavemaker.max_stroke``, so that the calibrated stroke run on its own with
+    # ``sphjax.run`` sees the same tank), else 3x the largest starting stroke.
+    from_case = max_stroke is None and wm.max_stroke is not None
+    if max_stroke is None:
+        default = min(3.0 * float(start.max()), case.tank.length)
+        max_stroke = wm.max_stroke if from_case else default
     if max_stroke <= float(start.max()):
-        raise ValueError(f"max_stroke = {max_stroke}: must exceed the starting stroke {start}")
+        hint = f"; raise wavemaker.max_stroke above {float(start.max()):.6g} m" if from_case else ""
+        raise ValueError(
+            f"max_stroke = {max_stroke}: must exceed the starting stroke {start}{hint}"
+        )
+    # The periods must fit in the case's stated envelope; unstated, the calibration's own.
+    for key, bad, need in (
+        ("min_period", lambda p, lim: p < lim, float(periods.min())),
+        ("max_period", lambda p, lim: p > lim, float(periods.max())),
+    ):
+        limit = getattr(wm, key)
+        if limit is not None and bad(need, limit):
+            raise ValueError(
+                f"period = {need:g} s is outside the case's envelope wavemaker.{key} = "
+                f"{limit:g} s: set wavemaker.{key} = {need:g} (e.g. overrides="
+                f"{{'wavemaker.{key}': {need:g}}})"
+            )
     # Several members run as one vmapped program whose members share each neighbour-rebuild
     # decision (``batch_axis``): a per-member conditional rebuild would, under vmap, rebuild
     # every member's list at every step (a two-target reverse-mode calibration of the test
@@ -188,9 +211,10 @@ def calibrate(
     fast_reverse = mode == "reverse" and covers(constants_from_case(case))
     rollout = make_rollout(
         case,
-        max_stroke=max_stroke,
-        min_period=float(periods.min()),
-        max_period=float(periods.max()),
+        # Stated keys are taken from the case (in its dtype, as ``sphjax.run`` does).
+        max_stroke=None if from_case else max_stroke,
+        min_period=None if wm.min_period is not None else float(periods.min()),
+        max_period=None if wm.max_period is not None else float(periods.max()),
         batch_axis=batch_axis,
         adjoint="pair_symmetric" if fast_reverse else "autodiff",
     )

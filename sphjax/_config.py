@@ -35,13 +35,8 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from sphjax._geometry import bed_elevation
-from sphjax._theory import (
-    EXCURSION_TERMS,
-    GRAVITY,
-    madsen_second_order,
-    paddle_excursion,
-    piston_stroke,
-)
+from sphjax._theory import GRAVITY, madsen_second_order, piston_stroke
+from sphjax._wavemaker import EXCURSION_TERMS, paddle_excursion
 
 __all__ = [
     "Case",
@@ -344,9 +339,19 @@ class Wavemaker(_Section):
         order: 1 (first-order motion, the thesis's) or 2 (Madsen's (1971) second-order
             correction added, which cancels the free second harmonic; ``sphjax.PaddleLaw``).
         paddle_height: paddle top above the bed [m], > tank depth; None = depth + tank.wall_top.
+        max_stroke: the largest full stroke [m] any run of this case may use (>= the case's
+            stroke; None = the case's stroke). With min_period and max_period it states the
+            paddle's envelope, which sizes the tank behind the paddle and the time step: a
+            sweep or calibration of the case must fit in it, and its members then equal
+            stand-alone runs of the case with their parameters (the layout is the case's).
+        min_period: the shortest period [s] any run of this case may use (<= period; None =
+            period): the paddle's largest speed, (S0/2 + 2 |e2|) 2 pi / min_period.
+        max_period: the longest period [s] (>= period; None = period); it sizes the room for
+            Madsen's term with order = 2 (which grows with the period in shallow water) and
+            bounds a sweep's periods for that order only.
 
     For kind "none", period, height, stroke, a non-zero phase and a non-default ramp_periods or
-    order are errors rather than silently ignored.
+    order, and the envelope keys, are errors rather than silently ignored.
     """
 
     SECTION: ClassVar[str] = "wavemaker"
@@ -358,11 +363,17 @@ class Wavemaker(_Section):
     ramp_periods: float = _field("float", 2.0, _NON_NEGATIVE)
     order: int = _field("int", 1, _interval(1, 2))
     paddle_height: float | None = _field("float", None, _POSITIVE, "m")
+    max_stroke: float | None = _field("float", None, _POSITIVE, "m")
+    min_period: float | None = _field("float", None, _POSITIVE, "s")
+    max_period: float | None = _field("float", None, _POSITIVE, "s")
+
+    ENVELOPE_KEYS: ClassVar[tuple[str, ...]] = ("max_stroke", "min_period", "max_period")
 
     def _validate(self) -> None:
         if self.kind == "none":
             defaults = {f.name: f.default for f in dataclasses.fields(self)}
-            for key in ("period", "height", "stroke", "phase", "ramp_periods", "order"):
+            keys = ("period", "height", "stroke", "phase", "ramp_periods", "order")
+            for key in keys + self.ENVELOPE_KEYS:
                 if getattr(self, key) != defaults[key]:
                     rule = "not allowed when wavemaker.kind = 'none'"
                     raise _fail(f"wavemaker.{key}", getattr(self, key), rule)
@@ -376,6 +387,23 @@ class Wavemaker(_Section):
                 f"give exactly one of wavemaker.height, wavemaker.stroke "
                 f"when wavemaker.kind = {self.kind!r}"
             )
+        if self.min_period is not None and self.min_period > self.period:
+            rule = f"must be <= wavemaker.period = {self.period:g} [s]"
+            raise _fail("wavemaker.min_period", self.min_period, rule)
+        if self.max_period is not None and self.max_period < self.period:
+            rule = f"must be >= wavemaker.period = {self.period:g} [s]"
+            raise _fail("wavemaker.max_period", self.max_period, rule)
+
+    def envelope_stroke(self, depth: float, g: float = GRAVITY) -> float:
+        """The largest full stroke [m] of the case's envelope: ``max_stroke``, else the
+        resolved stroke (``resolved_stroke``)."""
+        return self.resolved_stroke(depth, g) if self.max_stroke is None else self.max_stroke
+
+    def envelope_periods(self) -> tuple[float, float]:
+        """(min_period, max_period) [s] of the case's envelope (each default: period)."""
+        period = 1.0 if self.period is None else self.period
+        lo = period if self.min_period is None else self.min_period
+        return lo, period if self.max_period is None else self.max_period
 
     def resolved_stroke(self, depth: float, g: float = GRAVITY) -> float:
         """Full stroke S0 [m] for still-water depth [m]: the given stroke, else the inverse Biesel
@@ -605,13 +633,29 @@ class Case:
                     f"(2 h = {2 * self.solver.h_factor:g} dp) of the fluid next to them"
                 )
                 raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
-        stroke = wavemaker.resolved_stroke(depth, self.solver.gravity)
-        excursion = float(
-            paddle_excursion(stroke, wavemaker.period, depth, wavemaker.order, self.solver.gravity)
-        )
+        g = self.solver.gravity
+        stroke = wavemaker.resolved_stroke(depth, g)
+        if wavemaker.max_stroke is not None and wavemaker.max_stroke < stroke:
+            rule = f"must be >= the case's stroke {stroke:g} [m]"
+            raise _fail("wavemaker.max_stroke", wavemaker.max_stroke, rule)
+        excursion = float(paddle_excursion(stroke, wavemaker.period, depth, wavemaker.order, g))
         what = EXCURSION_TERMS[wavemaker.order]
         if not math.isfinite(excursion) or excursion >= tank.length:
             key = "stroke" if wavemaker.stroke is not None else "height"
+            rule = (
+                f"the paddle excursion {what} = {excursion:g} m must be < tank.length "
+                f"= {tank.length:g} [m]"
+            )
+            raise _fail(f"wavemaker.{key}", getattr(wavemaker, key), rule)
+        # The envelope's excursion (largest stroke, and Madsen's term over its periods).
+        envelope_stroke = wavemaker.envelope_stroke(depth, g)
+        lo, hi = wavemaker.envelope_periods()
+        excursion = float(
+            max(paddle_excursion(envelope_stroke, p, depth, wavemaker.order, g) for p in (lo, hi))
+        )
+        if not math.isfinite(excursion) or excursion >= tank.length:
+            stated = [k for k in Wavemaker.ENVELOPE_KEYS if getattr(wavemaker, k) is not None]
+            key = stated[0]  # the case's own excursion passed above: some key widened it
             rule = (
                 f"the paddle excursion {what} = {excursion:g} m must be < tank.length "
                 f"= {tank.length:g} [m]"

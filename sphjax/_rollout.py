@@ -37,7 +37,7 @@ from ._adjoint import RATES_NAME
 from ._analysis import gauge_index
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
-from ._simulate import Setup, prepare
+from ._simulate import Setup, case_envelope, prepare, resolve_dtype, states_envelope
 from ._wavemaker import WavemakerParams
 
 SAVED_IN_STEP = jax.checkpoint_policies.save_only_these_names(RATES_NAME)
@@ -116,9 +116,13 @@ def make_rollout(
     """Build the differentiable rollout of ``case``.
 
     max_stroke [m], min_period [s]: the largest stroke and shortest period the rollout will be
-    called with (they size the paddle's room and the time step; default: 2x the case's stroke
-    and its period); max_period [s]: the longest period, which sizes the room for Madsen's term
-    with ``wavemaker.order = 2`` (default: the case's). segment_outputs: records per
+    called with (they size the paddle's room and the time step); max_period [s]: the longest
+    period, which sizes the room for Madsen's term with ``wavemaker.order = 2``. Each defaults
+    to the case's envelope key (``wavemaker.max_stroke``, ``min_period``, ``max_period``,
+    ``sphjax._simulate.case_envelope``), and where the case states no envelope at all to 2x
+    its stroke and its period: room to differentiate and explore around the case. A rollout
+    of a case that states its envelope has the layout of ``sphjax.run`` of that case.
+    segment_outputs: records per
     checkpointed segment (default: the divisor of the record count nearest
     sqrt(records / steps_per_output), which minimises stored carries).
     checkpoint: rematerialise segments and steps in reverse mode.
@@ -132,16 +136,15 @@ def make_rollout(
     """
     if batch_axis is not None and not isinstance(batch_axis, str):
         raise TypeError(f"batch_axis = {batch_axis!r}: must be an axis name (str) or None")
-    stroke0 = case.wavemaker.resolved_stroke(case.tank.depth, case.solver.gravity)
-    max_stroke = 2.0 * stroke0 if max_stroke is None else max_stroke
-    setup = prepare(
-        case,
-        max_stroke=max_stroke,
-        min_period=min_period,
-        max_period=max_period,
-        batch_axis=batch_axis,
-        adjoint=adjoint,
+    wm, legacy = case.wavemaker, None
+    if not states_envelope(case):  # the sizing rollouts have always had (pinned records)
+        legacy = resolve_dtype(case.solver.dtype)
+        if max_stroke is None:
+            max_stroke = 2.0 * wm.resolved_stroke(case.tank.depth, case.solver.gravity)
+    envelope = case_envelope(
+        case, max_stroke=max_stroke, min_period=min_period, max_period=max_period, dtype=legacy
     )
+    setup = prepare(case, envelope, batch_axis=batch_axis, adjoint=adjoint)
     n_out = setup.n_outputs
     # Reverse mode keeps ~ n_out / seg + seg * steps_per_output carries: balance the two.
     seg = segment_outputs or _divisor_near(n_out, math.sqrt(n_out / setup.steps_per_output))

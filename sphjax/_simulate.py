@@ -25,8 +25,7 @@ from ._neighbors import NeighborSearch, capacity, did_overflow, make_neighbor_se
 from ._observe import make_observer
 from ._parallel import resolve_row_devices
 from ._physics import SPHConstants, constants_from_case, resolve_pair_block, stable_time_step
-from ._theory import paddle_excursion
-from ._wavemaker import FIRST_ORDER, PaddleLaw, WavemakerParams
+from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, WavemakerParams, regular_envelope
 
 
 class SimulationError(RuntimeError):
@@ -83,50 +82,89 @@ def paddle_law(case) -> PaddleLaw:
     return PaddleLaw(order=case.wavemaker.order, depth=case.tank.depth, gravity=case.solver.gravity)
 
 
-def prepare(
+def case_envelope(
     case,
+    *,
     max_stroke: float | None = None,
     min_period: float | None = None,
+    max_period: float | None = None,
+    dtype=None,
+) -> Envelope:
+    """The paddle's ``Envelope`` for ``case``: its ``wavemaker.max_stroke`` [m],
+    ``min_period`` and ``max_period`` [s] keys, each defaulting to the case's own stroke and
+    period, so that the envelope (and with it the layout and the time step) is the case's
+    alone. The arguments replace the keys (the old ``max_stroke`` / ``min_period`` /
+    ``max_period`` arguments of ``make_rollout`` and ``calibrate``).
+
+    dtype: round the case's own stroke and period (the defaults of unset keys) to this dtype
+    first, as the stand-alone runs of a case without envelope keys have always been sized
+    (``prepare``); stated keys and arguments are used as given.
+    """
+    wm, depth, g = case.wavemaker, case.tank.depth, case.solver.gravity
+
+    def own(value):  # a default taken from the case's parameters
+        return float(value) if dtype is None else float(jnp.asarray(value, dtype))
+
+    period = own(wm.period if wm.period is not None else 1.0)
+    stroke = wm.resolved_stroke(depth, g) if wm.max_stroke is None else wm.max_stroke
+    stroke = (
+        (own(stroke) if wm.max_stroke is None else stroke) if max_stroke is None else max_stroke
+    )
+    if min_period is None:
+        min_period = period if wm.min_period is None else wm.min_period
+    if max_period is None:
+        max_period = period if wm.max_period is None else wm.max_period
+    return regular_envelope(stroke, min_period, paddle_law(case), max_period, period)
+
+
+def states_envelope(case) -> bool:
+    """Whether ``case`` states any of ``wavemaker.max_stroke`` / ``min_period`` /
+    ``max_period``."""
+    wm = case.wavemaker
+    return any(getattr(wm, key) is not None for key in wm.ENVELOPE_KEYS)
+
+
+def prepare(
+    case,
+    envelope: Envelope | None = None,
     batch_axis: str | None = None,
     adjoint: str = "autodiff",
-    max_period: float | None = None,
 ) -> Setup:
     """Resolve ``case`` into a ``Setup``.
 
-    max_stroke [m], min_period [s]: the largest stroke and shortest period the run (or a sweep
-    or calibration sharing this set-up) will use; they size the paddle's room to move and the
-    flow-speed allowance of the time step. Default: the case's own. max_period [s]: the
-    longest period, for ``wavemaker.order = 2`` only (Madsen's term, which the paddle's room
-    must hold, grows with the period in shallow water); default the case's.
+    envelope: the paddle's largest excursion and speed (``Envelope``), which size the paddle's
+    room to move and the flow-speed allowance of the time step; default the case's own
+    (``case_envelope``: its ``wavemaker.max_stroke`` / ``min_period`` / ``max_period``; for a
+    case that states none of them, its stroke and period rounded to the run's dtype, so a
+    float32 run of such a case may differ from its sweep's members in the last bits of the
+    layout: state the keys for members equal to stand-alone runs).
     batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
     (sweeps, vmapped rollouts, multi-target calibration): the neighbour rebuild is then decided
     once per batch (``_neighbors``).
     adjoint: how reverse mode differentiates the rates, "autodiff" or "pair_symmetric"
     (``sphjax._adjoint``; the latter cannot be used in forward mode).
     """
+    if envelope is not None and not isinstance(envelope, Envelope):
+        raise TypeError(f"envelope = {envelope!r}: expected a sphjax._wavemaker.Envelope or None")
     dtype = resolve_dtype(case.solver.dtype)
     const = constants_from_case(case)
     rates_fn = rates_function(adjoint, const)
     params = default_params(case, dtype)
-    stroke = float(params.stroke) if max_stroke is None else max_stroke
-    period = float(params.period) if min_period is None else min_period
     law = paddle_law(case)
-    excursion = 0.5 * stroke  # the paddle's largest excursion [m] at the largest stroke
-    if law.order == 2:  # Madsen's term is largest at some period the run uses
-        longest = float(params.period) if max_period is None else max_period
-        lo, hi = sorted((min(period, float(params.period)), max(longest, float(params.period))))
-        periods = np.linspace(lo, hi, 33)
-        excursion = float(np.max(paddle_excursion(stroke, periods, law.depth, 2, law.gravity)))
-    second = excursion - 0.5 * stroke  # the amplitude of Madsen's term, if any [m]
-    paddle_speed = (0.5 * stroke + 2.0 * second) * 2 * math.pi / period
-    dt_bound = stable_time_step(const, case.solver.cfl, max_speed=paddle_speed)
+    if envelope is None:
+        # A case that states its envelope is sized from it exactly, as its sweeps are; one
+        # that does not keeps the sizing its runs have always had, from its stroke and period
+        # rounded to the run's dtype (the records pinned in tests/test_pinned_records.py).
+        legacy = None if states_envelope(case) else dtype
+        envelope = case_envelope(case, dtype=legacy)
+    dt_bound = stable_time_step(const, case.solver.cfl, max_speed=envelope.max_speed)
     steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))
     dt = case.run.output_dt / steps_per_output
     n_outputs = round(case.run.t_end / case.run.output_dt)
     skin = case.solver.neighbor_skin * const.h
     layout = build_layout(
         case,
-        max_excursion=excursion,
+        max_excursion=envelope.max_excursion,
         rho0=const.rho0,
         gravity=const.gravity,
         b=const.b,

@@ -1,10 +1,13 @@
 """Parameter sweeps: many wavemaker settings of one case as ONE vmapped program.
 
 ``sweep(case, period=[...], stroke=[...])`` (or ``height=[...]``) runs every member of the
-period x stroke (or period x height) grid with a single static set-up: the box, the paddle's
-room and the time step are sized for the largest stroke and the shortest period of the whole
-sweep, so every member shares one compiled chunk, ``jax.vmap``-ed over the batch of
-``WavemakerParams``, particle states and neighbour lists. The host drives the chunks like
+period x stroke (or period x height) grid with a single static set-up, the case's own: the
+box, the paddle's room and the time step are sized for the case's envelope
+(``wavemaker.max_stroke``, ``min_period``, ``max_period``; by default its own stroke and
+period), never for the batch, so a member equals ``sphjax.run`` of the case with its
+parameters. A sweep whose members need more than the envelope is refused before it runs,
+naming the key to set. Every member shares one compiled chunk, ``jax.vmap``-ed over the batch
+of ``WavemakerParams``, particle states and neighbour lists. The host drives the chunks like
 ``simulate`` does: after each chunk, if any member's neighbour list overflowed, the shared
 capacity is enlarged and the chunk is redone for all members; a member that blows up raises
 ``SimulationError``.
@@ -33,15 +36,15 @@ import numpy as np
 import xarray as xr
 
 from ._analysis import steady_height
-from ._config import RESOLVED_WAVEMAKER_KEYS, Case, load_case
+from ._config import RESOLVED_WAVEMAKER_KEYS, Case, CaseError, load_case
 from ._driver import ChunkLoop, run_chunks
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import MEMBER_AXIS, capacity, did_overflow
 from ._output import VARIABLES, _attr, _versions, record_coords
 from ._physics import resolve_pair_block
-from ._simulate import SimulationError, _chunk_size, make_chunk, prepare
-from ._theory import EXCURSION_TERMS, paddle_excursion, piston_stroke
-from ._wavemaker import WavemakerParams
+from ._simulate import SimulationError, _chunk_size, case_envelope, make_chunk, prepare
+from ._theory import piston_stroke
+from ._wavemaker import EXCURSION_TERMS, WavemakerParams, paddle_excursion
 
 __all__ = ["sweep"]
 
@@ -120,7 +123,36 @@ def _members(case: Case, period, stroke, height):
             f"gives a paddle excursion {what} = {excursion[i, j]:g} m that must be < "
             f"tank.length = {case.tank.length:g} m"
         )
+    _check_envelope(case, periods, name, values, grid)
     return periods, name, values, grid
+
+
+def _check_envelope(case: Case, periods, name, values, grid) -> None:
+    """Refuse members beyond the case's envelope, naming the key to set and its value: the
+    tank and the time step are the case's, so that members equal stand-alone runs."""
+    wm = case.wavemaker
+    depth, g = case.tank.depth, case.solver.gravity
+    stroke, (lo, hi) = wm.envelope_stroke(depth, g), wm.envelope_periods()
+    need = [("max_stroke", float(grid.max()), stroke, "m", "stroke", float(grid.max()) > stroke)]
+    need.append(("min_period", min(periods), lo, "s", "period", min(periods) < lo))
+    if wm.order == 2:  # Madsen's term, which the paddle's room holds, grows with the period
+        need.append(("max_period", max(periods), hi, "s", "period", max(periods) > hi))
+    wide = [n for n in need if n[-1]]
+    if not wide:
+        return
+    keys = ", ".join(f"wavemaker.{k} = {v:.6g}" for k, v, *_ in wide)
+    overrides = ", ".join(f"'wavemaker.{k}': {v:.6g}" for k, v, *_ in wide)
+    what = "; ".join(
+        f"the sweep's {'largest' if k.startswith('max') else 'shortest'} {axis} is {v:.6g} "
+        f"{unit} but the case's wavemaker.{k} is {have:.6g} {unit}"
+        + (" (its own, as the key is unset)" if getattr(wm, k) is None else "")
+        for k, v, have, unit, axis, _ in wide
+    )
+    raise CaseError(
+        f"{what}: the tank and the time step are sized for the case's envelope, not the "
+        f"sweep's, so every member equals a stand-alone run of the case. Set {keys} in the "
+        f"case (e.g. sphjax.sweep(case.with_overrides({{{overrides}}}), ...))"
+    )
 
 
 # --------------------------------------------------------------------------- the vmapped run
@@ -161,25 +193,18 @@ class _Program:
     fns: tuple  # chunk, init, refresh, observe, rebuild
 
 
-_PROGRAMS: dict = {}  # (case JSON, max_stroke, min_period, max_period) -> _Program; a few
+_PROGRAMS: dict = {}  # case JSON -> _Program; a few
 _MAX_PROGRAMS = 4
 
 
-def _program(case: Case, max_stroke: float, min_period: float, max_period: float) -> _Program:
-    """The (cached) program of a static set-up: repeated sweeps of one set-up, such as the
-    tasks a Dask worker runs one after the other, compile once per batch shape."""
-    # The longest period sizes the paddle's room only for a second-order paddle.
-    longest = float(max_period) if case.wavemaker.order == 2 else None
-    key = (case.to_json(resolved=False), float(max_stroke), float(min_period), longest)
+def _program(case: Case) -> _Program:
+    """The (cached) program of a case's static set-up (the case alone sizes it): repeated
+    sweeps of one case, such as the tasks a Dask worker runs one after the other, compile
+    once per batch shape."""
+    key = case.to_json(resolved=False)
     prog = _PROGRAMS.pop(key, None)
     if prog is None:
-        setup = prepare(
-            case,
-            max_stroke=max_stroke,
-            min_period=min_period,
-            max_period=max_period,
-            batch_axis=MEMBER_AXIS,
-        )
+        setup = prepare(case, case_envelope(case), batch_axis=MEMBER_AXIS)
         dtype, size = setup.dtype, _chunk_size(setup, None)
         fns = (
             jax.jit(jax.vmap(make_chunk(setup, size), axis_name=MEMBER_AXIS)),
@@ -200,9 +225,6 @@ def _run_batch(
     periods,
     strokes,
     *,
-    max_stroke: float,
-    min_period: float,
-    max_period: float,
     labels=None,
     progress: bool = False,
     devices=None,
@@ -219,7 +241,7 @@ def _run_batch(
         # The members are sharded over the devices (or placed on the one chosen): each
         # member's pair sums stay on its own device.
         case = case.with_overrides({"solver.row_devices": 1})
-    prog = _program(case, max_stroke, min_period, max_period)
+    prog = _program(case)
     setup = prog.setup
     dtype, search, spo = setup.dtype, setup.search, setup.steps_per_output
     n_members = len(periods)
@@ -338,21 +360,10 @@ def _run_batch(
     return {"times": times, "records": recs, "facts": facts}
 
 
-def _sweep_task(
-    case_json: str, periods, strokes, max_stroke, min_period, max_period, labels
-) -> dict:
+def _sweep_task(case_json: str, periods, strokes, labels) -> dict:
     """A Dask task: the local vmapped sweep of some members (NumPy results)."""
     case = Case.from_dict(json.loads(case_json))
-    return _run_batch(
-        case,
-        periods,
-        strokes,
-        max_stroke=max_stroke,
-        min_period=min_period,
-        max_period=max_period,
-        labels=labels,
-        progress=False,
-    )
+    return _run_batch(case, periods, strokes, labels=labels, progress=False)
 
 
 def _run_dask(
@@ -360,9 +371,6 @@ def _run_dask(
     periods,
     strokes,
     *,
-    max_stroke,
-    min_period,
-    max_period,
     labels,
     client,
     per_task,
@@ -397,9 +405,6 @@ def _run_dask(
                 case_json,
                 list(periods[sl]),
                 list(strokes[sl]),
-                max_stroke,
-                min_period,
-                max_period,
                 list(labels[sl]),
                 pure=False,
             )
@@ -462,9 +467,7 @@ def _member_height(config: dict, times, eta, period: float, gauge_x: float) -> f
         return float("nan")
 
 
-def _dataset(
-    case, periods, name, values, grid, run, max_stroke, min_period, max_period
-) -> xr.Dataset:
+def _dataset(case, periods, name, values, grid, run) -> xr.Dataset:
     n_p, n_s = len(periods), len(values)
     times, recs, facts = run["times"], run["records"], run["facts"]
     lead = ("period", name)
@@ -516,8 +519,14 @@ def _dataset(
         )
     # The configuration is the base case; each member replaces the swept keys with its
     # coordinates (the resolved stroke and e2 of the base case are none of theirs: dropped).
+    # Its envelope keys are filled in with the sweep's (the case's) values, so that the
+    # configuration with a member's coordinates runs that member's tank stand-alone.
     swept = ["wavemaker.period", f"wavemaker.{name}"]
     wavemaker = {k: v for k, v in config["wavemaker"].items() if k not in RESOLVED_WAVEMAKER_KEYS}
+    wm, depth, g = case.wavemaker, case.tank.depth, case.solver.gravity
+    max_stroke, (min_period, max_period) = wm.envelope_stroke(depth, g), wm.envelope_periods()
+    wavemaker.update(max_stroke=max_stroke, min_period=min_period, max_period=max_period)
+    envelope = case_envelope(case)
     base = {**config, "wavemaker": wavemaker}
     attrs = {
         "title": f"sphjax wave-flume sweep: {case.name}",
@@ -527,6 +536,8 @@ def _dataset(
         "max_stroke_m": max_stroke,
         "min_period_s": min_period,
         "max_period_s": max_period,
+        "max_excursion_m": envelope.max_excursion,
+        "max_paddle_speed_m_s": envelope.max_speed,
         "Conventions": "CF-1.8",
     }
     return xr.Dataset(data_vars, coords, attrs)
@@ -559,9 +570,12 @@ def sweep(
     devices: the local JAX devices to shard the batch over (default ``jax.local_devices()``;
     local scheduler only).
 
-    Every member shares one static set-up, sized for the largest stroke and the shortest
-    period of the sweep, so its records equal a separate run prepared with
-    ``prepare(case, max_stroke=..., min_period=...)`` of the same values.
+    Every member shares the case's static set-up, sized for the case's envelope
+    (``wavemaker.max_stroke`` [m], ``min_period`` [s], and ``max_period`` [s] for
+    ``wavemaker.order = 2``; each defaulting to the case's own stroke and period), so its
+    records equal ``sphjax.run(case, overrides={...})`` of the member's period and stroke. A
+    member beyond the envelope raises ``CaseError`` before anything runs, naming the keys to
+    set and their values.
 
     Returns an ``xarray.Dataset`` with dims (period, stroke | height, time, gauge | probe):
     ``eta``, ``u``, ``w``, ``p``, ``kinetic_energy``, ``potential_energy``, ``elastic_energy``,
@@ -593,7 +607,6 @@ def sweep(
                 "local devices; leave devices = None"
             )
     periods, name, values, grid = _members(case, period, stroke, height)
-    max_stroke, min_period, max_period = float(grid.max()), min(periods), max(periods)
     flat_p = [p for p in periods for _ in values]
     flat_s = [float(s) for s in grid.ravel()]
     labels = [
@@ -609,9 +622,6 @@ def sweep(
             case,
             flat_p,
             flat_s,
-            max_stroke=max_stroke,
-            min_period=min_period,
-            max_period=max_period,
             labels=labels,
             client=client,
             per_task=members_per_task,
@@ -622,16 +632,13 @@ def sweep(
             case,
             flat_p,
             flat_s,
-            max_stroke=max_stroke,
-            min_period=min_period,
-            max_period=max_period,
             labels=labels,
             progress=progress,
             devices=devices,
         )
     run["facts"]["wall_time_s"] = time.perf_counter() - wall0
     run["facts"]["scheduler"] = scheduler or "local"
-    ds = _dataset(case, periods, name, values, grid, run, max_stroke, min_period, max_period)
+    ds = _dataset(case, periods, name, values, grid, run)
     facts = run["facts"]
     if facts["status"] == "failed":
         raise SimulationError(facts["status_reason"], ds)

@@ -14,8 +14,6 @@ import math
 import jax.numpy as jnp
 import numpy as np
 
-from ._wavemaker import WavemakerParams, paddle_motion
-
 GRAVITY = 9.81  # [m/s^2]
 
 
@@ -132,20 +130,6 @@ def stokes_second_harmonic(height, period, depth, g: float = GRAVITY, iterations
     return k * height**2 / 16.0 * xp.cosh(kd) * (2.0 + xp.cosh(2.0 * kd)) / xp.sinh(kd) ** 3
 
 
-# What ``paddle_excursion`` adds up, by motion order (for messages).
-EXCURSION_TERMS = {1: "S0 / 2", 2: "S0 / 2 + |e2|"}
-
-
-def paddle_excursion(stroke, period, depth, order: int = 1, g: float = GRAVITY):
-    """Largest paddle displacement |x_p - x0| [m] once the ramp is over: S0/2, plus |e2|
-    (``madsen_second_order``) for the second-order motion (``order = 2``). Broadcasts over
-    arrays of strokes S0 [m] and periods T [s]; depth d [m]."""
-    half = 0.5 * _xp(stroke).asarray(stroke)
-    if order == 1:
-        return half
-    return half + abs(madsen_second_order(stroke, period, depth, g))
-
-
 def piston_elevation(
     stroke: float,
     period: float,
@@ -196,9 +180,13 @@ def piston_elevation(
     span = (n_t + 1) * dt + 12.0 * period + 2.0 * float(np.max(np.abs(gauges))) / cg
     n = 1 << math.ceil(math.log2(max(span / dt, 2 * n_t)))
     tt = np.arange(n) * dt
-    params = WavemakerParams.create(stroke, period, phase, ramp_periods)
     taper = np.clip((tt - t[-1]) / (2.0 * period), 0.0, 1.0)
-    motion = np.asarray(paddle_motion(params, jnp.asarray(tt))[0], float)
+    # The ramped motion of ``sphjax.paddle_motion``, in NumPy (theory does not import the
+    # wavemaker, which imports theory for Madsen's term).
+    ramp_time = ramp_periods * period
+    arg = np.pi * np.clip(tt / max(ramp_time, 1e-12), 0.0, 1.0)
+    ramp = np.where(tt < ramp_time, 0.5 * (1.0 - np.cos(arg)), 1.0)
+    motion = ramp * 0.5 * stroke * np.sin(2.0 * math.pi / period * tt + phase)
     motion = motion * 0.5 * (1.0 + np.cos(np.pi * taper))
     omega = 2.0 * math.pi * np.fft.rfftfreq(n, dt)
     wave = omega > 0.0

@@ -26,7 +26,7 @@ import numpy as np
 
 from .._analysis import zero_crossing_heights
 from .._config import load_case
-from .._simulate import default_params, prepare
+from .._simulate import case_envelope, default_params, prepare
 from .._theory import breaking_checks, group_speed, piston_height
 from ._common import Timer, pyplot, run_case_cached, run_facts, save_figure, snapshot_scatter
 from ._report import CaseReport, markdown_table
@@ -82,7 +82,8 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
     )
     strokes = [c.wavemaker.resolved_stroke(c.tank.depth, c.solver.gravity) for c in cases]
     periods = [c.wavemaker.period for c in cases]
-    setup = prepare(cases[0], max_stroke=max(strokes), min_period=min(periods))
+    envelope = case_envelope(cases[0], max_stroke=max(strokes), min_period=min(periods))
+    setup = prepare(cases[0], envelope)
     runs = []
     with Timer() as timer:
         for i, case in enumerate(cases, start=1):
