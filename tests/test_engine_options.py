@@ -118,8 +118,10 @@ def test_runs_sharing_a_setup_compile_once():
 
     from sphjax._simulate import default_params
 
-    case = _case(wavemaker={"period": 0.8, "stroke": 0.02}, run={"t_end": 0.2})
-    setup = prepare(case, max_stroke=0.04, min_period=0.6)
+    # The case's envelope holds the other run's stroke and period.
+    envelope = {"max_stroke": 0.04, "min_period": 0.6}
+    case = _case(wavemaker={"period": 0.8, "stroke": 0.02, **envelope}, run={"t_end": 0.2})
+    setup = prepare(case)
     first = simulate(setup)
     other = case.with_overrides({"wavemaker.stroke": 0.04, "wavemaker.period": 0.6})
     params = default_params(other, setup.dtype)

@@ -86,10 +86,13 @@ def test_sweep_dataset_has_dims_units_and_attrs(local):
 
 
 def test_vmapped_sweep_equals_separate_runs(local):
+    # The sweep's tank is the case's: a separate run of a member, its envelope stated as the
+    # case's own (stroke 0.04 m, period 0.8 s), has the same set-up.
+    envelope = {"wavemaker.max_stroke": MAX_STROKE, "wavemaker.min_period": MIN_PERIOD}
     for p in PERIODS:
         for s in STROKES:
-            case = _case({"wavemaker.period": p, "wavemaker.stroke": s})
-            run = simulate(prepare(case, max_stroke=MAX_STROKE, min_period=MIN_PERIOD))
+            case = _case({"wavemaker.period": p, "wavemaker.stroke": s, **envelope})
+            run = simulate(prepare(case))
             assert run.facts["complete"]
             assert run.facts["dt"] == local.attrs["dt"]
             member = local.sel(period=p, stroke=s)
@@ -108,7 +111,10 @@ def test_second_order_members_move_with_their_own_madsen_term():
     import jax
 
     periods = [0.8, 2.0]
-    ds = sweep(_case({"wavemaker.order": 2}), period=periods, stroke=[0.04])
+    # The case's envelope reaches the longer period (Madsen's term needs room).
+    ds = sweep(
+        _case({"wavemaker.order": 2, "wavemaker.max_period": 2.0}), period=periods, stroke=[0.04]
+    )
     law = sphjax.PaddleLaw(order=2, depth=0.2)
     for period in periods:
         params = sphjax.WavemakerParams.create(0.04, period, 0.0, 0.5)
@@ -131,6 +137,16 @@ def test_second_order_member_beyond_the_tank_is_refused():
     case = _case({"tank.length": 0.5, "gauges.x": [0.3], "probes.points": [], "wavemaker.order": 2})
     with pytest.raises(ValueError, match=r"stroke = 0.2 at period = 20.0 s: .* S0 / 2 \+ \|e2\|"):
         sweep(case, period=[2.0, 20.0], stroke=[0.2])
+
+
+def test_members_beyond_the_case_envelope_are_refused_naming_the_keys():
+    """The tank is the case's: members that need more stroke or a shorter period (or, with
+    order 2, a longer one) than its envelope are refused before anything runs."""
+    pattern = r"Set wavemaker.max_stroke = 0.05, wavemaker.min_period = 0.6 in the case"
+    with pytest.raises(sphjax.CaseError, match=pattern):
+        sweep(_case(), period=[0.6, 0.8], stroke=[0.05])
+    with pytest.raises(sphjax.CaseError, match=r"Set wavemaker.max_period = 1 in the case"):
+        sweep(_case({"wavemaker.order": 2}), period=[0.8, 1.0], stroke=[0.04])
 
 
 def test_overflowing_list_is_reallocated_for_the_batch_and_matches(local):
@@ -273,8 +289,8 @@ def test_height_sweep_converts_per_period_and_measures_heights(monkeypatch):
 
     calls = {}
 
-    def fake_run_batch(case, periods, strokes, *, max_stroke, min_period, **_):
-        calls.update(periods=periods, strokes=strokes, max_stroke=max_stroke, min_period=min_period)
+    def fake_run_batch(case, periods, strokes, **_):
+        calls.update(periods=periods, strokes=strokes, case=case)
         t = np.arange(0.0, case.run.t_end + 1e-9, case.run.output_dt)
         n, n_t, n_g = len(periods), len(t), len(case.gauges.x)
         eta = np.stack(
@@ -292,7 +308,14 @@ def test_height_sweep_converts_per_period_and_measures_heights(monkeypatch):
         return {"times": t, "records": records, "facts": facts}
 
     monkeypatch.setattr(sw, "_run_batch", fake_run_batch)
-    long_tank = _case({"tank.length": 40.0, "gauges.x": [2.0, 4.0], "run.t_end": 20.0})
+    long_tank = _case(
+        {
+            "tank.length": 40.0,
+            "gauges.x": [2.0, 4.0],
+            "run.t_end": 20.0,
+            "wavemaker.max_stroke": 0.1,
+        }
+    )
     periods, heights = [1.0, 1.5], [0.01, 0.02, 0.03]
     ds = sweep(long_tank, period=periods, height=heights)
 
@@ -305,7 +328,8 @@ def test_height_sweep_converts_per_period_and_measures_heights(monkeypatch):
     np.testing.assert_allclose(ds["stroke"].values, expected, rtol=1e-12)
     np.testing.assert_allclose(calls["strokes"], expected.ravel(), rtol=1e-12)
     assert calls["periods"] == [1.0, 1.0, 1.0, 1.5, 1.5, 1.5]
-    assert calls["max_stroke"] == pytest.approx(expected.max()) and calls["min_period"] == 1.0
+    assert calls["case"] is long_tank  # the case's own envelope sizes the members
+    assert ds.attrs["max_stroke_m"] == 0.1 and ds.attrs["min_period_s"] == 0.8
     h = ds["wave_height"].values
     assert h.shape == (2, 3, 2) and np.isfinite(h).all()
     expected_h = np.broadcast_to(0.9 * np.array(heights)[None, :, None], (2, 3, 2))

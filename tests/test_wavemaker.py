@@ -76,21 +76,21 @@ def test_paddle_law_is_validated():
 def test_second_order_paddle_gets_room_for_madsens_term():
     """The tank behind the paddle is sized for its largest excursion, S0/2 + |e2|."""
 
-    def layout(order, **sizes):
+    def layout(order, **envelope):
         case = sphjax.Case.from_dict(
             {
                 "tank": {"length": 2.0, "depth": 0.2, "dp": 0.02},
-                "wavemaker": {"period": 2.5, "stroke": 0.1, "order": order},
+                "wavemaker": {"period": 2.5, "stroke": 0.1, "order": order, **envelope},
                 "run": {"t_end": 1.0, "output_dt": 0.1},
             }
         )
-        return prepare(case, **sizes).layout
+        return prepare(case).layout
 
     e2 = float(sphjax.madsen_second_order(0.1, 2.5, 0.2))
     assert e2 > 0.1 * 0.05
     extra = layout(1).domain_lo[0] - layout(2).domain_lo[0]
     assert extra == pytest.approx(e2, rel=1e-6)
-    # A sweep or calibration up to longer periods and larger strokes gets room for those.
+    # A case whose envelope reaches longer periods and larger strokes gets room for those.
     wide = layout(1).domain_lo[0] - layout(2, max_stroke=0.12, max_period=3.0).domain_lo[0]
     e2_wide = float(sphjax.madsen_second_order(0.12, 3.0, 0.2))
     assert wide == pytest.approx(0.01 + e2_wide, rel=1e-6)
@@ -195,3 +195,311 @@ def test_second_order_paddle_makes_the_stokes_bound_harmonic_without_the_free_on
             ratios[order].append(a2 / (bound_factor * a1**2))  # the bound a2 of height 2 a1
     assert np.all(np.abs(np.array(ratios[2]) - 1.0) < 0.15), ratios[2]
     assert max(ratios[1]) - min(ratios[1]) > 0.8, ratios[1]
+
+
+# --------------------------------------------------------------------------- general signals
+
+from sphjax._wavemaker import (  # noqa: E402
+    Envelope,
+    Flap,
+    Harmonics,
+    Piston,
+    Sampled,
+    Sum,
+    regular_envelope,
+    regular_signal,
+)
+
+
+@pytest.mark.parametrize("dtype", [jnp.float32, jnp.float64])
+@pytest.mark.parametrize("order", [1, 2])
+def test_one_component_signal_equals_paddle_motion_bitwise(order, dtype):
+    """The regular wave as the general signal: one component S0/2 at 2 pi / T (and Madsen's at
+    2 sigma under the squared ramp), built by hand, gives paddle_motion's bits."""
+    law = sphjax.PaddleLaw() if order == 1 else SECOND
+    p = sphjax.WavemakerParams.create(0.08, 1.5, 0.3, 2.0, dtype=dtype)
+
+    def signal(p):  # built in the traced function, as the engine maps parameters
+        sigma = 2.0 * np.pi / p.period
+        parts = [Harmonics(0.5 * p.stroke[None], sigma[None], p.phase[None], 2.0 * p.period)]
+        if order == 1:
+            return parts[0]
+        e2 = sphjax.madsen_second_order(p.stroke, p.period, 0.2, iterations=8)
+        parts.append(Harmonics(e2[None], 2 * sigma[None], 2 * p.phase[None], 2 * p.period, 2))
+        return Sum(tuple(parts))
+
+    t = jnp.linspace(0.0, 6.0, 601, dtype=dtype)
+
+    def old(s):
+        return (*sphjax.paddle_motion(p, s, law), sphjax.paddle_acceleration(p, s, law))
+
+    def new(s):
+        return signal(p).kinematics(s)
+
+    for x, ref in zip(jax.jit(jax.vmap(new))(t), jax.jit(jax.vmap(old))(t), strict=True):
+        assert x.dtype == ref.dtype == dtype
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(ref))
+    # Piston.motion, what the model calls, gives the same bits from the parameters.
+    piston = jax.jit(jax.vmap(lambda s: Piston(law).motion(p, s)))(t)
+    for new, ref in zip(piston, jax.jit(jax.vmap(old))(t), strict=True):
+        np.testing.assert_array_equal(np.asarray(new), np.asarray(ref))
+
+
+def _harmonics():
+    return Harmonics.create(
+        [0.03, 0.01, -0.004], [4.0, 7.5, 11.0], [0.2, -1.0, 2.5], 1.2, dtype=jnp.float64
+    )
+
+
+def _sampled():
+    t = np.linspace(0.0, 3.0, 31)
+    x = 0.05 * np.sin(2.0 * t) * np.sin(np.pi * t / 3.0) ** 2 + 0.01 * np.cos(5.0 * t) * t / 3
+    return Sampled.create(t, x, dtype=jnp.float64)
+
+
+def _fd(f, t, h=1e-5):
+    return (f(t + h) - f(t - h)) / (2 * h)
+
+
+@pytest.mark.parametrize("make", [_harmonics, _sampled, lambda: Sum((_harmonics(), _sampled()))])
+def test_velocity_and_acceleration_of_signals_are_finite_differences(make):
+    signal = make()
+    # Away from the knots of the sampled signal and from t = 0, where the ramp's (and the
+    # spline's) second derivative jumps.
+    t = np.linspace(0.013, 2.91, 57) + 0.0037
+    x, v, a = (np.asarray(q) for q in jax.vmap(signal.kinematics)(jnp.asarray(t)))
+    vmap = jax.vmap
+    np.testing.assert_allclose(v, _fd(lambda s: np.asarray(vmap(signal.displacement)(s)), t),
+                               atol=1e-8)  # fmt: skip
+    np.testing.assert_allclose(a, _fd(lambda s: np.asarray(vmap(signal.velocity)(s)), t),
+                               atol=1e-6)  # fmt: skip
+    assert np.max(np.abs(v)) > 0.05 and np.max(np.abs(a)) > 0.3  # not vacuous
+
+
+def test_sampled_signal_interpolates_its_samples_and_is_c2():
+    signal = _sampled()
+    tk, xk = np.asarray(signal.times), np.asarray(signal.samples)
+    x, v, _ = jax.vmap(signal.kinematics)(jnp.asarray(tk))
+    np.testing.assert_allclose(x, xk, rtol=0, atol=1e-15)
+    assert abs(float(v[0])) < 1e-15 and abs(float(v[-1])) < 1e-15  # at rest at both ends
+    eps = 1e-7
+    lo = [np.asarray(q) for q in jax.vmap(signal.kinematics)(jnp.asarray(tk[1:-1] - eps))]
+    hi = [np.asarray(q) for q in jax.vmap(signal.kinematics)(jnp.asarray(tk[1:-1] + eps))]
+    # Continuous position, velocity and acceleration across every interior knot: the jumps
+    # are O(eps) (the third derivative's jump would show in the next one only).
+    _, v_all, a_all = (np.asarray(q) for q in jax.vmap(signal.kinematics)(jnp.linspace(0, 3, 301)))
+    for k, scale in ((0, 1.0), (1, np.abs(v_all).max()), (2, np.abs(a_all).max())):
+        jump = np.abs(hi[k] - lo[k])
+        assert jump.max() < 1e-5 * scale, (k, jump.max())
+    # The acceleration does change slope at the knots (piecewise linear): it is a cubic spline.
+    rest = jax.vmap(signal.kinematics)(jnp.asarray([-1.0, 4.0]))
+    np.testing.assert_allclose(np.asarray(rest[0]), xk[[0, -1]], atol=1e-15)
+    np.testing.assert_array_equal(np.asarray(rest[1]), 0.0)
+
+
+def test_sampled_signal_validates_its_samples():
+    with pytest.raises(ValueError, match="strictly increasing"):
+        Sampled.create([0.0, 1.0, 1.0], [0.0, 0.1, 0.0])
+    with pytest.raises(ValueError, match="one length >= 2"):
+        Sampled.create([0.0, 1.0], [0.0, 0.1, 0.0])
+
+
+def _loss(signal):
+    t = jnp.linspace(0.05, 2.9, 40)
+    x, v, a = jax.vmap(signal.kinematics)(t)
+    return jnp.sum(x**2) + 0.1 * jnp.sum(v**2) + 1e-3 * jnp.sum(a**2)
+
+
+@pytest.mark.parametrize("make", [_harmonics, _sampled])
+def test_signal_gradients_reverse_forward_and_finite_differences_agree(make):
+    """d loss / d leaves (amplitudes, frequencies, phases, ramp time; the samples) in float64:
+    reverse mode, forward mode along a direction, and central differences."""
+    signal = make()
+    leaves, tree = jax.tree.flatten(signal)
+    if isinstance(signal, Sampled):  # the samples only (times stay fixed)
+        names = {1}
+    else:
+        names = set(range(len(leaves)))
+    grads = jax.tree.leaves(jax.grad(_loss)(signal))
+    rng = np.random.default_rng(0)
+    for i in sorted(names):
+        d = rng.standard_normal(np.shape(leaves[i]))
+        h = 1e-6
+
+        def along(eps, i=i, d=d):
+            moved = list(leaves)
+            moved[i] = leaves[i] + eps * d
+            return _loss(jax.tree.unflatten(tree, moved))
+
+        fd = (along(h) - along(-h)) / (2 * h)
+        _, fwd = jax.jvp(along, (0.0,), (1.0,))
+        rev = float(np.sum(np.asarray(grads[i]) * d))
+        assert abs(fd) > 1e-6, i
+        assert rev == pytest.approx(float(fd), rel=1e-6), i
+        assert float(fwd) == pytest.approx(rev, rel=1e-10), i
+
+
+def test_vmapping_over_amplitudes_does_not_recompile():
+    traces = []
+
+    def motion(amplitude, t):
+        traces.append(1)  # runs once per trace
+        base = _harmonics()
+        signal = Harmonics(amplitude, base.frequency, base.phase, base.ramp_time)
+        return signal.kinematics(t)
+
+    f = jax.jit(jax.vmap(motion, in_axes=(0, None)))
+    batch = jnp.asarray(np.random.default_rng(1).standard_normal((5, 3)) * 0.01)
+    first = f(batch, 2.0)
+    second = f(2.0 * batch, 2.5)
+    assert len(traces) == 1
+    np.testing.assert_allclose(f(2.0 * batch, 2.0)[0], 2.0 * first[0], rtol=1e-12)
+    assert second[0].shape == (5,)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_envelope_of_the_regular_signal_is_todays_sizing(order):
+    """Excursion S0/2 (+ |e2|), speed (S0/2 + 2 |e2|) 2 pi / T: from the signal's own methods
+    as from ``regular_envelope`` (which sizes every case)."""
+    law = sphjax.PaddleLaw() if order == 1 else SECOND
+    stroke, period = 0.08, 1.5
+    e2 = abs(float(sphjax.madsen_second_order(stroke, period, 0.2))) if order == 2 else 0.0
+    speed = (0.5 * stroke + 2 * e2) * 2 * np.pi / period
+    expected = Envelope(0.5 * stroke + e2, speed, period / order)  # Madsen's: T / 2
+    p = sphjax.WavemakerParams.create(stroke, period, 0.3, 2.0, dtype=jnp.float64)
+    for env in (Envelope.of(regular_signal(p, law)), regular_envelope(stroke, period, law)):
+        assert env.max_excursion == pytest.approx(expected.max_excursion, rel=1e-9)
+        assert env.max_speed == pytest.approx(expected.max_speed, rel=1e-9)
+        assert env.min_period == pytest.approx(period / order, rel=1e-12)
+    assert Envelope.of(regular_signal(p, law)) == Piston(law).envelope(p)
+    assert expected.covers(regular_envelope(0.5 * stroke, period, law))
+    assert not expected.covers(regular_envelope(stroke, 0.9 * period, law))
+
+
+def test_sampled_envelope_bounds_its_motion():
+    signal = _sampled()
+    env = Envelope.of(signal)
+    x, v, _ = jax.vmap(signal.kinematics)(jnp.linspace(0.0, 3.0, 3001))
+    assert np.max(np.abs(x)) <= env.max_excursion * (1 + 1e-3)
+    assert np.max(np.abs(v)) <= env.max_speed * (1 + 1e-2)
+    assert env.min_period == pytest.approx(0.2)
+
+
+def test_piston_displaces_rigidly():
+    rest = jnp.asarray([[0.0, -0.2], [0.0, 0.1], [0.02, 0.0]])
+    moved = Piston().displace(rest, 0.03)
+    np.testing.assert_allclose(moved, rest + jnp.asarray([0.03, 0.0]), atol=1e-15)
+    np.testing.assert_allclose(Piston().velocity(rest, 0.03, 0.5), [[0.5, 0.0]] * 3)
+
+
+def test_flap_kinematics_are_a_rotation_about_the_hinge():
+    """Positions turn rigidly about the hinge, the reference point moves dx horizontally, the
+    displacement is to first order proportional to the height above the hinge, and the
+    velocity is the time derivative of the positions."""
+    flap = Flap(hinge_z=-0.2, reference_z=0.0)
+    rest = jnp.asarray(np.stack([np.zeros(9), np.linspace(-0.2, 0.1, 9)], axis=1))
+    dx = 0.03
+    moved = np.asarray(flap.displace(rest, dx))
+    hinge = np.array([0.0, -0.2])
+    np.testing.assert_allclose(
+        np.linalg.norm(moved - hinge, axis=1), np.linalg.norm(np.asarray(rest) - hinge, axis=1)
+    )
+    ref = np.asarray(flap.displace(jnp.asarray([[0.0, 0.0]]), dx))[0]
+    np.testing.assert_allclose(ref[0], dx, rtol=1e-14)
+    theta = np.arcsin(dx / 0.2)
+    np.testing.assert_allclose(ref[1], 0.2 * np.cos(theta) - 0.2, rtol=1e-12)
+    small = np.asarray(flap.displace(rest, 1e-6))[:, 0]
+    np.testing.assert_allclose(small, 1e-6 * (np.asarray(rest)[:, 1] + 0.2) / 0.2, atol=1e-15)
+    # Velocity: d/dt of the positions along a motion dx(t) = 0.03 sin(t).
+    t0 = 0.7
+    _, dpos = jax.jvp(lambda t: flap.displace(rest, 0.03 * jnp.sin(t)), (t0,), (1.0,))
+    vel = flap.velocity(rest, 0.03 * np.sin(t0), 0.03 * np.cos(t0))
+    np.testing.assert_allclose(vel, dpos, rtol=1e-10, atol=1e-15)
+    with pytest.raises(ValueError, match="must be above hinge_z"):
+        Flap(hinge_z=0.1, reference_z=0.0)
+
+
+def test_theory_does_not_import_the_wavemaker():
+    import ast
+    import pathlib
+
+    source = pathlib.Path(sphjax.__file__).parent / "_theory.py"
+    imported = [
+        n.module or ""
+        for n in ast.walk(ast.parse(source.read_text()))
+        if isinstance(n, ast.ImportFrom)
+    ]
+    assert not any("_wavemaker" in m for m in imported), imported
+
+
+# --------------------------------------------------------------------------- the case's envelope
+
+
+def test_envelope_keys_are_validated():
+    base = {
+        "tank": {"length": 1.0, "depth": 0.2, "dp": 0.04},
+        "wavemaker": {"period": 0.8, "stroke": 0.04},
+        "run": {"t_end": 0.1, "output_dt": 0.05},
+    }
+    case = sphjax.Case.from_dict(base)
+    with pytest.raises(sphjax.CaseError, match=r"wavemaker.max_stroke = 0.03: must be >= the"):
+        case.with_overrides({"wavemaker.max_stroke": 0.03})
+    with pytest.raises(sphjax.CaseError, match=r"wavemaker.min_period = 0.9: must be <= "):
+        case.with_overrides({"wavemaker.min_period": 0.9})
+    with pytest.raises(sphjax.CaseError, match=r"wavemaker.max_period = 0.7: must be >= "):
+        case.with_overrides({"wavemaker.max_period": 0.7})
+    with pytest.raises(sphjax.CaseError, match=r"wavemaker.max_stroke = 2.5: the paddle excursion"):
+        case.with_overrides({"wavemaker.max_stroke": 2.5})
+
+
+def test_case_envelope_defaults_to_the_case_and_make_rollout_keeps_its_arguments():
+    from sphjax._simulate import case_envelope
+
+    case = sphjax.Case.from_dict(
+        {
+            "tank": {"length": 1.0, "depth": 0.2, "dp": 0.04},
+            "wavemaker": {"period": 0.8, "stroke": 0.04},
+            "run": {"t_end": 0.1, "output_dt": 0.05},
+            "solver": {"dtype": "float64"},
+        }
+    )
+    env = case_envelope(case)
+    assert env == regular_envelope(0.04, 0.8, sphjax.PaddleLaw())
+    assert env.max_excursion == 0.02 and env.max_speed == pytest.approx(0.02 * 2 * np.pi / 0.8)
+    stated = case.with_overrides({"wavemaker.max_stroke": 0.06, "wavemaker.min_period": 0.6})
+    assert case_envelope(stated) == regular_envelope(0.06, 0.6, sphjax.PaddleLaw(), period=0.8)
+    # make_rollout: the old arguments, else the case's stated envelope, else 2x its stroke.
+    assert sphjax.make_rollout(stated).setup.layout.domain_lo[0] == pytest.approx(
+        prepare(stated).layout.domain_lo[0]
+    )
+    wide = sphjax.make_rollout(case, max_stroke=0.06, min_period=0.6).setup
+    assert wide.layout.domain_lo[0] == pytest.approx(prepare(stated).layout.domain_lo[0])
+    assert wide.dt == prepare(stated).dt
+    default = sphjax.make_rollout(case).setup.layout.domain_lo[0]
+    assert default == pytest.approx(prepare(case).layout.domain_lo[0] - 0.02)
+
+
+def test_a_sweep_member_equals_the_stand_alone_run_of_its_parameters():
+    """The layout is the case's, not the batch's: the tiny flume swept over strokes 0.02 and
+    0.03 m within its stated envelope (max_stroke 0.04 m) equals ``sphjax.run`` of the case
+    with a member's stroke, particle for particle."""
+    from pathlib import Path
+
+    tiny = Path(__file__).resolve().parents[1] / "experiments" / "tiny_flume.toml"
+    case = sphjax.load_case(tiny, overrides={"run.t_end": 0.8, "wavemaker.max_stroke": 0.04})
+    ds = sphjax.sweep(case, stroke=[0.02, 0.03])
+    run = sphjax.run(case, overrides={"wavemaker.stroke": 0.02})
+    assert ds.attrs["n_particles"] == run.attrs["n_particles"]
+    assert ds.attrs["dt"] == run.attrs["dt"]
+    member = ds.sel(stroke=0.02).isel(period=0)
+    for name in ("eta", "u", "p", "paddle_x", "paddle_force", "kinetic_energy"):
+        ref = run[name].values
+        scale = np.nanmax(np.abs(ref))
+        np.testing.assert_allclose(
+            member[name].values, ref, rtol=0, atol=1e-5 * scale, err_msg=name
+        )
+    # The sweep's stored configuration, with the member's stroke, is that stand-alone case.
+    import json
+
+    stored = sphjax.Case.from_dict(json.loads(ds.attrs["configuration"]))
+    assert stored.wavemaker.max_stroke == 0.04
