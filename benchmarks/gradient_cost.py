@@ -123,11 +123,12 @@ def rollout_case(n_target: int, steps: int, output_dt: float, dtype: str):
     sys.path.insert(0, HERE)
     from throughput import flume_case
 
-    from sphjax._simulate import prepare
+    from sphjax._simulate import case_envelope, prepare
 
     case = flume_case(n_target, dtype).with_overrides({"run.output_dt": output_dt})
     s0 = case.wavemaker.resolved_stroke(case.tank.depth)
-    spo = prepare(case, max_stroke=2.0 * s0).steps_per_output  # as make_rollout sizes it
+    envelope = case_envelope(case, max_stroke=2.0 * s0)  # as make_rollout sizes it
+    spo = prepare(case, envelope).steps_per_output
     n_out = max(1, round(steps / spo))
     case = case.with_overrides({"run.t_end": n_out * output_dt})
     return case, spo

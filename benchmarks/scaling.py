@@ -33,8 +33,8 @@ sized for the largest stroke, is the same for every B). Compiles are counted and
                     ``sequential_compile_time_s`` are the sums of the runs' attributes.
   vmapped_time_s    the kernel alone: best of ``--repeats`` jitted ``lax.scan`` of
                     ``--vmapped-steps`` steps of ``jax.vmap(setup.step_fn)`` over the B members
-                    of the sweep's set-up (``prepare(case, max_stroke=S0, min_period=T,
-                    batch_axis=...)``: one neighbour-rebuild decision for the batch),
+                    of the sweep's set-up, the case's (``prepare(case, batch_axis=...)``:
+                    one neighbour-rebuild decision for the batch),
                     compiled ahead of time and warmed up; ``separate_time_s`` is B x the same
                     for one member, ``separate_unbatched_time_s`` B x one member's scan without
                     vmap (what each ``run`` executes).
@@ -206,9 +206,9 @@ def sweep_scaling(n, dtype, t_end, batches, repeats, kernel_steps) -> dict:
     # The sweep's static set-up (largest stroke S0, period T) for the vmapped-step timings.
     from sphjax._neighbors import MEMBER_AXIS
 
-    setup = prepare(case, max_stroke=s0, min_period=period)
+    setup = prepare(case)
     # The sweep's own set-up for the vmapped kernels: one neighbour-rebuild decision per batch.
-    batch_setup = prepare(case, max_stroke=s0, min_period=period, batch_axis=MEMBER_AXIS)
+    batch_setup = prepare(case, batch_axis=MEMBER_AXIS)
     n_particles = setup.layout.n_particles
     n_steps = setup.n_outputs * setup.steps_per_output
     kernel1 = batched_step_time(batch_setup, strokes(1), kernel_steps, repeats)
