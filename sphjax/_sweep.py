@@ -123,11 +123,11 @@ def _members(case: Case, period, stroke, height):
             f"gives a paddle excursion {what} = {excursion[i, j]:g} m that must be < "
             f"tank.length = {case.tank.length:g} m"
         )
-    _check_envelope(case, periods, name, values, grid)
+    _check_envelope(case, periods, grid)
     return periods, name, values, grid
 
 
-def _check_envelope(case: Case, periods, name, values, grid) -> None:
+def _check_envelope(case: Case, periods, grid) -> None:
     """Refuse members beyond the case's envelope, naming the key to set and its value: the
     tank and the time step are the case's, so that members equal stand-alone runs."""
     wm = case.wavemaker

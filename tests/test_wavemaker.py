@@ -482,11 +482,16 @@ def test_case_envelope_defaults_to_the_case_and_make_rollout_keeps_its_arguments
 def test_a_sweep_member_equals_the_stand_alone_run_of_its_parameters():
     """The layout is the case's, not the batch's: the tiny flume swept over strokes 0.02 and
     0.03 m within its stated envelope (max_stroke 0.04 m) equals ``sphjax.run`` of the case
-    with a member's stroke, particle for particle."""
+    with a member's stroke. In float64: a vmapped float32 program rounds differently from
+    the single run's (eta 6e-8 m apart here, 4e-5 of its range), whatever the layout."""
     from pathlib import Path
 
     tiny = Path(__file__).resolve().parents[1] / "experiments" / "tiny_flume.toml"
-    case = sphjax.load_case(tiny, overrides={"run.t_end": 0.8, "wavemaker.max_stroke": 0.04})
+    overrides = {"run.t_end": 0.8, "wavemaker.max_stroke": 0.04, "solver.dtype": "float64"}
+    case = sphjax.load_case(tiny, overrides=overrides)
+    # Without the stated envelope the member's own stroke would size a narrower tank.
+    own = case.with_overrides({"wavemaker.max_stroke": None, "wavemaker.stroke": 0.02})
+    assert prepare(own).layout.domain_lo[0] > prepare(case).layout.domain_lo[0] + 0.009
     ds = sphjax.sweep(case, stroke=[0.02, 0.03])
     run = sphjax.run(case, overrides={"wavemaker.stroke": 0.02})
     assert ds.attrs["n_particles"] == run.attrs["n_particles"]
@@ -496,7 +501,7 @@ def test_a_sweep_member_equals_the_stand_alone_run_of_its_parameters():
         ref = run[name].values
         scale = np.nanmax(np.abs(ref))
         np.testing.assert_allclose(
-            member[name].values, ref, rtol=0, atol=1e-5 * scale, err_msg=name
+            member[name].values, ref, rtol=0, atol=1e-9 * scale, err_msg=name
         )
     # The sweep's stored configuration, with the member's stroke, is that stand-alone case.
     import json
