@@ -2,7 +2,8 @@
 
 ``FlumeModel`` joins the parts of a flume: the layout's arrays, the SPH constants, the wall
 boundary scheme (``sphjax._boundary``, in ``const.boundary``), the paddle (any object with
-``motion(params, t) -> (dx, vx, ax)``, e.g. ``sphjax._piston.RigidPiston``), the after-step
+``motion(params, t) -> (dx, vx, ax)`` and ``displace`` / ``velocity`` / ``acceleration``
+maps, e.g. ``sphjax._wavemaker.Piston`` or ``Flap``), the after-step
 treatments (``sphjax._treatments``) and the health check. An integrator
 (``sphjax._integrator``) sees only its methods:
 
@@ -37,8 +38,9 @@ class FlumeModel:
 
     layout: ``sphjax._geometry.Layout``; const: ``SPHConstants`` (its ``boundary`` the wall
     scheme); search: the neighbour search (``sphjax._neighbors``); paddle: an object with
-    ``motion(params, t) -> (dx [m], vx [m/s], ax [m/s^2])``, the rigid horizontal motion of
-    the paddle particles; health: ``sphjax._treatments.Health``; treatments: after-step
+    ``motion(params, t) -> (dx [m], vx [m/s], ax [m/s^2])``, the paddle's scalar signal, and
+    the maps of that signal onto its particles (``sphjax._wavemaker.paddle``); health:
+    ``sphjax._treatments.Health``; treatments: after-step
     treatments, each with ``apply(step, pos, vel, rho, active, nbrs)`` (default: escape
     parking, then the Shepard filter if ``const.shepard_every`` > 0); dtype: the float type;
     rates_fn: ``compute_rates`` or a function with its signature and values
@@ -81,22 +83,22 @@ class FlumeModel:
         self.after_list = tuple(tr for tr in treatments if tr.needs_neighbors)
 
     def paddle_kinematics(self, params, t):
-        """(offset, velocity, acceleration), each (N, 2), of every particle's prescribed
-        motion at time t [s]: the paddle's rigid motion, zero elsewhere. The one place that
-        maps the paddle's motion onto its particles."""
+        """(position, velocity, acceleration), each (N, 2), of every boundary particle's
+        prescribed motion at time t [s]: the paddle's particles moved by the paddle's maps
+        (rigid for a piston, about the hinge for a flap), the other walls at rest. The one
+        place that maps the paddle's motion onto its particles."""
         dx, vx, ax = self.paddle.motion(params, t)
         on_paddle = self.is_paddle[:, None]
-
-        def horizontal(value):
-            return jnp.where(on_paddle, jnp.stack([value, jnp.zeros_like(value)]), 0.0)
-
-        return horizontal(dx), horizontal(vx), horizontal(ax)
+        rest = self.position0
+        position = jnp.where(on_paddle, self.paddle.displace(rest, dx), rest)
+        velocity = jnp.where(on_paddle, self.paddle.velocity(rest, dx, vx), 0.0)
+        acceleration = jnp.where(on_paddle, self.paddle.acceleration(rest, dx, vx, ax), 0.0)
+        return position, velocity, acceleration
 
     def impose(self, position, velocity, density, params, t):
         """Impose wall/paddle kinematics at time t [s]; boundary density never drops below
         rho0."""
-        offset, vel_b, _ = self.paddle_kinematics(params, t)
-        pos_b = self.position0 + offset
+        pos_b, vel_b, _ = self.paddle_kinematics(params, t)
         fluid = self.is_fluid_j[:, None]
         position = jnp.where(fluid, position, pos_b)
         velocity = jnp.where(fluid, velocity, vel_b)
