@@ -34,6 +34,7 @@ import datetime
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -141,22 +142,26 @@ def run_one(name: str, extra: list[str], out: Path, args) -> dict:
     print(f"== {name}: {shown}", flush=True)
     t0 = time.perf_counter()
     timed_out = False
+    # Its own process group, so that a timeout also ends the workers some benchmarks start.
+    proc = subprocess.Popen(
+        cmd,
+        cwd=ROOT,
+        env=child_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     try:
-        done = subprocess.run(
-            cmd,
-            cwd=ROOT,
-            env=child_env(),
-            capture_output=True,
-            text=True,
-            timeout=args.timeout,
-            check=False,
-        )
-        rc, stdout, stderr = done.returncode, done.stdout, done.stderr
-    except subprocess.TimeoutExpired as e:
+        stdout, stderr = proc.communicate(timeout=args.timeout)
+    except subprocess.TimeoutExpired:
         timed_out = True
-        rc = None
-        stdout = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-        stderr = e.stderr.decode() if isinstance(e.stderr, bytes) else (e.stderr or "")
+        os.killpg(proc.pid, signal.SIGKILL)
+        stdout, stderr = proc.communicate()
+    except BaseException:  # Ctrl-C: do not leave the benchmark running
+        os.killpg(proc.pid, signal.SIGKILL)
+        raise
+    rc = None if timed_out else proc.returncode
     wall = time.perf_counter() - t0
     ok = rc == 0 and out.exists()
     status = "ok" if ok else ("timeout" if timed_out else "failed")
