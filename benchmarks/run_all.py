@@ -46,8 +46,8 @@ ROOT = HERE.parent
 # name -> (arguments of a full run, arguments of a quick run); every run also gets --json FILE.
 # The quick sizes avoid the 2,000-particle flume (2,560 particles): at that size, with the pair
 # sums split over 2 CPU devices, the AOT-compiled scans of throughput/profile_step/scaling fail
-# with an input-sharding mismatch (seen at commit df2fb6e; 3,677 and 4,993 particles run). So
-# scaling gets its --quick settings spelled out with 3,000 in place of 2,000.
+# with an input-sharding mismatch (seen at df2fb6e and ad96d40; 3,677 and 4,993 particles run).
+# So scaling gets its --quick settings spelled out with 3,000 in place of 2,000.
 BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "throughput": (
         [],
