@@ -34,10 +34,10 @@ TWO = len(jax.local_devices()) >= 2
 needs_two = pytest.mark.skipif(not TWO, reason="one local device: run in a process with two")
 
 
-def flume(**solver):
+def flume(depth=0.2, **solver):
     return sphjax.Case.from_dict(
         {
-            "tank": {"length": 1.5, "depth": 0.2, "dp": 0.02},
+            "tank": {"length": 1.5, "depth": depth, "dp": 0.02},
             "wavemaker": {"period": 0.8, "stroke": 0.04, "ramp_periods": 0.5},
             "gauges": {"x": [0.4]},
             "run": {"t_end": 0.4, "output_dt": 0.02, "progress": False},
@@ -67,7 +67,7 @@ def test_split_checks_in_a_two_device_process():
     args = ["-m", "pytest", "-q", "-n", "0", "-p", "no:cacheprovider", __file__, "-k", "split"]
     out = _python(args, **{ENV_CPU_DEVICES: "2"})
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
-    assert "4 passed" in out.stdout, out.stdout[-3000:]
+    assert "5 passed" in out.stdout, out.stdout[-3000:]
 
 
 def test_one_cpu_device_per_core():
@@ -143,6 +143,21 @@ def test_split_run_and_gradient_equal_unsplit():
     assert _rel(records[2], records[1]) < 1e-10
     assert float(derivs[1]) != 0.0
     assert _rel(derivs[2], derivs[1]) < 1e-9
+
+
+@needs_two
+def test_split_step_when_the_rows_divide_evenly():
+    # 912 particles split into two devices' rows with no padding row left over: the split
+    # must not hand the rows' sharding to the step's state, or a step compiled ahead of time
+    # refuses its own output as the next input.
+    setup = prepare(flume(depth=0.18, row_devices=2, pair_block=0))
+    assert setup.layout.n_particles % 2 == 0
+    nbrs = setup.search.allocate(jnp.asarray(setup.layout.position, setup.dtype))
+    state = jax.jit(setup.init_fn)(nbrs, setup.params)
+    step = jax.jit(setup.step_fn).lower(state, nbrs, setup.params).compile()
+    for _ in range(2):
+        state, nbrs = step(state, nbrs, setup.params)
+    assert int(state.status) == 0
 
 
 def test_bad_row_devices():

@@ -81,9 +81,9 @@ def _blocked(body, table, idx, block: int, devices: int = 1):
     split). ``body`` reads every particle's columns from its ``table`` argument.
 
     On a CPU a block's gathered neighbour data, (block, K, F), stays in cache, where the whole
-    (N, K, F) array would not: 1.25x faster at 20k particles and 2x at 85k on 2 cores. The
-    rows are padded to whole blocks (and devices) with copies of particle 0 that have no
-    neighbours; their results are dropped.
+    (N, K, F) array would not (benchmarks/results/profile_step_*). The rows are padded to
+    whole blocks (and devices) with copies of particle 0 that have no neighbours; their
+    results are dropped.
     """
     n = table.shape[0]
     if not isinstance(table, jax.core.Tracer):
@@ -95,6 +95,10 @@ def _blocked(body, table, idx, block: int, devices: int = 1):
         block = 0
     if devices <= 1 and block == 0:
         return body(table, table, idx)
+    if devices > 1 and per_device * devices == n:
+        # Split rows that are the table itself would let the compiler give the table, and
+        # through it the step's state, the rows' sharding: keep at least one padding row.
+        per_device += block or 1
     total = per_device * devices
     rows = jnp.concatenate([table, jnp.broadcast_to(table[:1], (total - n, table.shape[1]))])
     idx = jnp.concatenate([idx, jnp.full((total - n, idx.shape[1]), n, idx.dtype)])
@@ -110,8 +114,8 @@ def _map_blocks(body, table, rows, idx, block: int):
     a multiple of ``block``)."""
     # Under reverse mode, each block's pair terms are recomputed in the backward pass rather
     # than stored for all blocks: the recomputation stays in cache, where the stored (N, K)
-    # residuals of every pair term would stream through memory (the gradient of the rates
-    # measured 1.5x faster at 6.9k particles on 2 cores; values are unchanged).
+    # residuals of every pair term would stream through memory (values are unchanged; the
+    # cost is in benchmarks/results/gradient_cost_*).
     n_blocks = rows.shape[0] // block
     out = jax.lax.map(
         lambda blk: jax.checkpoint(body)(table, *blk),
