@@ -97,9 +97,7 @@ def size_scaling(sizes, dtype, seconds) -> dict:
 def _clear_caches():
     import sphjax._sweep as sw
 
-    programs = getattr(sw, "_PROGRAMS", None)
-    if isinstance(programs, dict):
-        programs.clear()
+    sw._program_of.cache_clear()
     jax.clear_caches()
 
 

@@ -103,7 +103,7 @@ def _inner(cotangent, value):
     return jnp.sum(cotangent * value, axis=-1) if value.ndim == 3 else cotangent * value
 
 
-def _pair_objective(own, pairs: _Pairs, const: SPHConstants, hydro_z):
+def _pair_objective(own, pairs: _Pairs, const: SPHConstants, hydrostatic_density):
     """Sum over the block's pairs of G(a, b) = <ct_a, t(a, b)> + <ct_b, t(b, a)>, summed over
     the active terms of ``sphjax._physics.terms.TERMS``, as a function of the rows' own data.
 
@@ -111,8 +111,8 @@ def _pair_objective(own, pairs: _Pairs, const: SPHConstants, hydro_z):
     data, the masses, the masks and every cotangent come from ``pairs`` (held fixed). Each
     term is evaluated on the pairs and on the swapped pairs.
     """
-    if hydro_z is not None:
-        own = own | {"rho_h": hydro_z(own["z"])}
+    if hydrostatic_density is not None:
+        own = own | {"rho_h": hydrostatic_density(own["z"])}
     ab = pair_data(pairs, const, own)
     ba = ab.swapped()
     ct_a, ct_b = _side_cotangents(pairs, pairs.own), _side_cotangents(pairs, pairs.col)
@@ -134,7 +134,7 @@ def pair_symmetric_rates(
     mass,
     is_fluid,
     const,
-    hydro_z=None,
+    hydrostatic_density=None,
     execution: Execution | None = None,
 ):
     """``compute_rates`` (same arguments, same values) with the pair-symmetric reverse rule.
@@ -143,34 +143,69 @@ def pair_symmetric_rates(
     get none (they are integer, boolean and fixed by the layout).
     """
     execution = default_execution() if execution is None else execution
-    args = (position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution)
+    args = (
+        position,
+        velocity,
+        density,
+        idx,
+        active,
+        mass,
+        is_fluid,
+        const,
+        hydrostatic_density,
+        execution,
+    )
     return _pair_symmetric_rates(*args)
 
 
 @partial(jax.custom_vjp, nondiff_argnums=(6, 7, 8, 9))
 def _pair_symmetric_rates(
-    position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution
+    position, velocity, density, idx, active, mass, is_fluid, const, hydrostatic_density, execution
 ):
-    args = (position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution)
+    args = (
+        position,
+        velocity,
+        density,
+        idx,
+        active,
+        mass,
+        is_fluid,
+        const,
+        hydrostatic_density,
+        execution,
+    )
     return compute_rates(*args)
 
 
-def _fwd(position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution):
-    args = (position, velocity, density, idx, active, mass, is_fluid, const, hydro_z, execution)
+def _fwd(
+    position, velocity, density, idx, active, mass, is_fluid, const, hydrostatic_density, execution
+):
+    args = (
+        position,
+        velocity,
+        density,
+        idx,
+        active,
+        mass,
+        is_fluid,
+        const,
+        hydrostatic_density,
+        execution,
+    )
     out = compute_rates(*args)
     kept = checkpoint_name((position, velocity, density), RATES_NAME)
     return out, (*kept, idx, active, mass)
 
 
-def _bwd(is_fluid, const, hydro_z, execution, residuals, cotangents):
+def _bwd(is_fluid, const, hydrostatic_density, execution, residuals, cotangents):
     position, velocity, density, idx, active, mass = residuals
     ct_acc, ct_rho, ct_drift = cotangents
     moving = (jnp.asarray(is_fluid) & active)[:, None]
     ct_acc = jnp.where(moving, ct_acc, 0.0).astype(position.dtype)
     # The forward pass's columns, and the cotangents beside them.
-    fields = rate_columns(position, velocity, density, const, hydro_z)
+    fields = rate_columns(position, velocity, density, const, hydrostatic_density)
     if "rho_h" not in fields:
-        hydro_z = None
+        hydrostatic_density = None
     fields |= {
         "ct_ax": ct_acc[:, 0],
         "ct_az": ct_acc[:, 1],
@@ -184,7 +219,7 @@ def _bwd(is_fluid, const, hydro_z, execution, residuals, cotangents):
     def block_cotangents(table, rows, idx_rows):
         pairs = _Pairs(table, index, rows, idx_rows, const.support)
         own = {k: pairs.own(k) for k in ("x", "z", "u", "w", "rho")}
-        grads = jax.grad(_pair_objective)(own, pairs, const, hydro_z)
+        grads = jax.grad(_pair_objective)(own, pairs, const, hydrostatic_density)
         return tuple(grads[k][:, 0] for k in ("x", "z", "u", "w", "rho"))
 
     block = execution.block_for(idx.shape[1])

@@ -205,8 +205,7 @@ def calibrate(
             )
     # Several members run as one vmapped program whose members share each neighbour-rebuild
     # decision (``batch_axis``): a per-member conditional rebuild would, under vmap, rebuild
-    # every member's list at every step (a two-target reverse-mode calibration of the test
-    # suite's tiny flume took 130 s that way, 65 s with the shared decision, on 2 CPU cores).
+    # every member's list at every step (benchmarks/results/calibrate_cost_*).
     batch_axis = None if targets.size == 1 else MEMBER_AXIS
     fast_reverse = mode == "reverse" and covers(constants_from_case(case))
     rollout = make_rollout(

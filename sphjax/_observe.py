@@ -5,9 +5,9 @@ All observables are smooth functions of the particle state, so they can be diffe
 
 - free-surface elevation at a gauge x_g: the column integral
   eta(x_g) = sum_b (m_b / rho_b) w1(x_g - x_b) - (same sum at t = 0), with w1 the 1-D Wendland
-  kernel of half-width ``2 h_gauge`` (physics.md); at t = 0 the sum is the depth to within
-  about 0.2 % (the lattice sum of w1 depends on where the gauge sits on the lattice), and
-  subtracting it removes that offset;
+  kernel of half-width ``2 h`` (docs/physics.md#free-surface-elevation); at t = 0 the sum is
+  the depth to within about 0.2 % (the lattice sum of w1 depends on where the gauge sits on
+  the lattice), and subtracting it removes that offset;
 - u, w [m/s] and p [Pa] at a probe: Shepard-normalised SPH interpolation over fluid particles,
   NaN where the probe is dry (kernel sum below half of its interior value);
 - kinetic energy sum 1/2 m |v|^2 and potential energy sum m g (z - z_0) of the active fluid
@@ -52,13 +52,11 @@ def make_observer(
     gauge_x,
     probe_points,
     dtype=jnp.float32,
-    gauge_h: float | None = None,
     paddle_law: PaddleLaw = FIRST_ORDER,
 ):
     """Build ``observe(state, params, t) -> dict`` of the quantities in ``OBSERVATION_NAMES``.
 
     gauge_x: (G,) gauge positions [m]; probe_points: (P, 2) probe (x, z) [m];
-    gauge_h: smoothing length of the gauge's 1-D kernel [m] (default: the SPH h);
     paddle_law: the paddle's motion law, for its recorded position and velocity.
     """
     n_fluid = layout.n_fluid
@@ -67,12 +65,11 @@ def make_observer(
     z0 = jnp.asarray(layout.position[:n_fluid, 1], dtype)
     gx = jnp.asarray(np.asarray(gauge_x, float).reshape(-1), dtype)
     probes = jnp.asarray(np.asarray(probe_points, float).reshape(-1, 2), dtype)
-    hg = gauge_h or const.h
     h = const.h
 
     def column(position, density, active):
         vol = jnp.where(active, mass / density, 0.0)
-        w1 = wendland_1d(gx[:, None] - position[None, :, 0], hg)
+        w1 = wendland_1d(gx[:, None] - position[None, :, 0], h)
         return jnp.sum(w1 * vol[None, :], axis=1)
 
     def initial_sums():  # jitted below: op by op they cost seconds per new flume size

@@ -71,10 +71,10 @@ def configure_cpu_devices() -> int | None:
     return n
 
 
-# "auto" splits the pair sums of runs with at least this many particles: at 2,077 particles
-# a step took 2.45 ms split over 2 CPU devices against 4.90 ms on one (5,726: 5.8 against
-# 12.3 ms), while the test suite's flumes of a few hundred particles gain nothing and pay the
-# devices' synchronisation and a longer compile.
+# "auto" splits the pair sums of runs with at least this many particles: from about two
+# thousand particles a split step is faster (benchmarks/results/*row_split*), while flumes of
+# a few hundred particles gain nothing and pay the devices' synchronisation and a longer
+# compile.
 SPLIT_MIN_PARTICLES = 2000
 
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import json
 import math
 import numbers
@@ -191,31 +192,26 @@ class _Program:
     fns: tuple  # chunk, init, refresh, observe, rebuild
 
 
-_PROGRAMS: dict = {}  # case JSON -> _Program; a few
-_MAX_PROGRAMS = 4
-
-
 def _program(case: Case) -> _Program:
     """The (cached) program of a case's static set-up (the case alone sizes it): repeated
     sweeps of one case, such as the tasks a Dask worker runs one after the other, compile
     once per batch shape."""
-    key = case.to_json(resolved=False)
-    prog = _PROGRAMS.pop(key, None)
-    if prog is None:
-        setup = prepare(case, case_envelope(case), batch_axis=MEMBER_AXIS)
-        dtype, size = setup.dtype, _chunk_size(setup, None)
-        fns = (
-            jax.jit(jax.vmap(make_chunk(setup, size), axis_name=MEMBER_AXIS)),
-            jax.jit(jax.vmap(setup.init_fn)),
-            jax.jit(jax.vmap(setup.refresh_fn)),
-            jax.jit(jax.vmap(lambda s, p: setup.observe(s, p, jnp.zeros((), dtype)))),
-            _force_rebuild(setup.search),
-        )
-        prog = _Program(setup, size, fns)
-    _PROGRAMS[key] = prog
-    while len(_PROGRAMS) > _MAX_PROGRAMS:
-        _PROGRAMS.pop(next(iter(_PROGRAMS)))
-    return prog
+    return _program_of(case.to_json(resolved=False))
+
+
+@functools.lru_cache(maxsize=4)  # a program holds compiled code: keep a few cases only
+def _program_of(case_json: str) -> _Program:
+    case = Case.from_dict(json.loads(case_json))
+    setup = prepare(case, case_envelope(case), batch_axis=MEMBER_AXIS)
+    dtype, size = setup.dtype, _chunk_size(setup, None)
+    fns = (
+        jax.jit(jax.vmap(make_chunk(setup, size), axis_name=MEMBER_AXIS)),
+        jax.jit(jax.vmap(setup.init_fn)),
+        jax.jit(jax.vmap(setup.refresh_fn)),
+        jax.jit(jax.vmap(lambda s, p: setup.observe(s, p, jnp.zeros((), dtype)))),
+        _force_rebuild(setup.search),
+    )
+    return _Program(setup, size, fns)
 
 
 def _run_batch(

@@ -3,8 +3,8 @@
 The formulas accept NumPy or JAX scalars/arrays and are differentiable with JAX; the
 exceptions are ``piston_elevation`` (NumPy: an FFT of the paddle motion), ``breaking_checks``
 (a report of Python floats) and the ``breaker_type_*`` classifiers (strings).
-Conventions (see ``physics.md``): z is up from the still-water level, the bed is at
-z = -depth, sigma = 2 pi / T, the phase is theta = k x - sigma t.
+Conventions (``docs/physics.md#conventions``): z is up from the still-water level, the bed
+is at z = -depth, sigma = 2 pi / T, the phase is theta = k x - sigma t.
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Linear wave theory and Biesel transfer functions against physics.md's check values."""
+"""Linear wave theory and Biesel transfer functions against check values
+(docs/physics.md#transfer-functions)."""
 
 import math
 
@@ -9,7 +10,8 @@ import sphjax
 
 
 def test_dispersion_check_values():
-    # physics.md: d = 0.66 m, T = 2 s gives L = 4.5237 m, kd = 0.9167, H/S0 = 0.9045.
+    # docs/physics.md#transfer-functions: d = 0.66 m, T = 2 s gives L = 4.5237 m,
+    # kd = 0.9167, H/S0 = 0.9045.
     k = sphjax.wavenumber(2.0, 0.66)
     assert 2 * math.pi / k == pytest.approx(4.5237, abs=5e-4)
     assert k * 0.66 == pytest.approx(0.9167, abs=5e-4)
@@ -58,8 +60,9 @@ def test_linear_velocities():
 
 
 def test_breaking_checks_thesis_cases():
-    # physics.md: three of the thesis's four settings (d = 0.4 m) exceed a breaking limit;
-    # only T = 2 s, A = 0.125 m stays below both Miche's steepness and the H/d = 0.78 limit.
+    # docs/physics.md#breaking: three of the thesis's four settings (d = 0.4 m) exceed a
+    # breaking limit; only T = 2 s, A = 0.125 m stays below both Miche's steepness and the
+    # H/d = 0.78 limit.
     flags = {}
     for t, amp in [(1, 0.25), (2, 0.25), (1, 0.125), (2, 0.125)]:
         hgt = sphjax.piston_height(2 * amp, t, 0.4)

@@ -14,13 +14,15 @@ from .pairs import _blocked, _Pairs, _table
 from .terms import pair_data, sum_terms
 
 
-def rate_columns(position, velocity, density, const: SPHConstants, hydro_z=None) -> dict:
+def rate_columns(
+    position, velocity, density, const: SPHConstants, hydrostatic_density=None
+) -> dict:
     """The per-particle columns the rate pair sums read besides position, mass and flags:
-    u, w [m/s], rho [kg/m^3] and, with density diffusion and ``hydro_z``, the hydrostatic
-    density rho_h [kg/m^3]."""
+    u, w [m/s], rho [kg/m^3] and, with density diffusion and ``hydrostatic_density`` (a
+    function z [m] -> rho [kg/m^3]), the hydrostatic density rho_h [kg/m^3]."""
     columns = {"u": velocity[:, 0], "w": velocity[:, 1], "rho": density}
-    if const.delta > 0.0 and hydro_z is not None:
-        columns["rho_h"] = hydro_z(position[:, 1])
+    if const.delta > 0.0 and hydrostatic_density is not None:
+        columns["rho_h"] = hydrostatic_density(position[:, 1])
     return columns
 
 
@@ -33,7 +35,7 @@ def compute_rates(
     mass,
     is_fluid,
     const,
-    hydro_z=None,
+    hydrostatic_density=None,
     execution: Execution | None = None,
 ):
     """Rates of change for every particle.
@@ -45,7 +47,7 @@ def compute_rates(
     JAX's default backend, ``default_execution``).
     """
     execution = default_execution() if execution is None else execution
-    columns = rate_columns(position, velocity, density, const, hydro_z)
+    columns = rate_columns(position, velocity, density, const, hydrostatic_density)
     table, index = _table(position, active, is_fluid, mass, **columns)
 
     def block_rates(table, rows, idx_rows):
