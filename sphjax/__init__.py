@@ -29,9 +29,9 @@ from ._config import (
     parse_set_arguments,
 )
 from ._kernel import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel, register_kernel
-from ._output import configuration, write_netcdf
+from ._output import configuration, to_dataset, write_netcdf
 from ._rollout import NeighborOverflowError, Rollout, make_rollout
-from ._simulate import SimulationError
+from ._simulate import RunResult, Setup, SimulationError, case_envelope, prepare, simulate
 from ._sweep import sweep
 from ._theory import (
     biesel_flap,
@@ -49,7 +49,7 @@ from ._theory import (
     wavelength,
     wavenumber,
 )
-from ._wavemaker import PaddleLaw, WavemakerParams, paddle_acceleration, paddle_motion
+from ._wavemaker import Envelope, PaddleLaw, WavemakerParams, paddle_acceleration, paddle_motion
 
 __all__ = [
     "CUBIC",
@@ -58,6 +58,7 @@ __all__ = [
     "WENDLAND",
     "Case",
     "CaseError",
+    "Envelope",
     "Gauges",
     "Kernel",
     "NeighborOverflowError",
@@ -65,6 +66,8 @@ __all__ = [
     "Probes",
     "Rollout",
     "Run",
+    "RunResult",
+    "Setup",
     "SimulationError",
     "Solver",
     "Tank",
@@ -74,6 +77,7 @@ __all__ = [
     "biesel_piston",
     "breaking_checks",
     "calibrate",
+    "case_envelope",
     "configuration",
     "first_harmonic",
     "get_kernel",
@@ -91,12 +95,15 @@ __all__ = [
     "piston_elevation",
     "piston_height",
     "piston_stroke",
+    "prepare",
     "register_kernel",
     "stokes_second_harmonic",
     "run",
+    "simulate",
     "steady_window",
     "window_shortfall",
     "sweep",
+    "to_dataset",
     "wave_height",
     "wavelength",
     "wavenumber",

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import jax
 import jax.numpy as jnp
@@ -31,6 +32,9 @@ from ._state import SPHState
 from ._treatments import Health
 from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, Piston, WavemakerParams, regular_envelope
 
+if TYPE_CHECKING:
+    from ._config import Case
+
 
 class SimulationError(RuntimeError):
     """A run that could not go on (blow-up); ``records`` holds what was computed before it."""
@@ -42,7 +46,8 @@ class SimulationError(RuntimeError):
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Setup:
-    """Everything static about a run: layout, constants, time step, jitted pieces."""
+    """Everything static about a run (``sphjax.prepare``): layout, constants, time step [s],
+    records, wavemaker parameters and the jittable step functions; see ``prepare``."""
 
     case: Any
     layout: Layout
@@ -133,27 +138,65 @@ def states_envelope(case) -> bool:
 
 
 def prepare(
-    case,
+    case: Case | str | os.PathLike,
     envelope: Envelope | None = None,
     batch_axis: str | None = None,
     adjoint: str = "autodiff",
 ) -> Setup:
-    """Resolve ``case`` into a ``Setup``.
+    """Resolve ``case`` into a ``Setup``: compile once, run many (``sphjax.prepare``).
 
-    envelope: the paddle's largest excursion and speed (``Envelope``), which size the paddle's
-    room to move and the flow-speed allowance of the time step; default the case's own
-    (``case_envelope``: its ``wavemaker.max_stroke`` / ``min_period`` / ``max_period``; for a
-    case that states none of them, its stroke and period rounded to the run's dtype, so a
-    float32 run of such a case may differ from its sweep's members in the last bits of the
-    layout: state the keys for members equal to stand-alone runs).
-    batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
-    (sweeps, vmapped rollouts, multi-target calibration): the neighbour rebuild is then decided
-    once per batch (``_neighbors``).
-    adjoint: how reverse mode differentiates the rates, "autodiff" or "pair_symmetric"
-    (``sphjax._adjoint``; the latter cannot be used in forward mode).
+    Builds everything static about a run: the particle layout, the SPH constants, the time
+    step and the step, refresh and observation functions. ``simulate(setup, params)`` then
+    runs it; the set-up keeps its compiled chunks, so further runs of it (other wavemaker
+    parameters, other initial velocities) do not compile again. Use ``sphjax.run`` for one
+    run to a Dataset; use ``prepare`` / ``simulate`` to look at the layout or time step before
+    running, to run one set-up several times, or to get the final state and raw records.
+
+    Arguments:
+        case: a ``sphjax.Case`` (see ``sphjax.load_case``) or a path to a TOML case file.
+        envelope: the paddle's largest excursion [m] and speed [m/s] and its shortest
+            period [s] (a ``sphjax.Envelope``), which size the paddle's room to move and the
+            flow-speed allowance of the time step; default the case's own
+            (``sphjax.case_envelope``: its ``wavemaker.max_stroke`` / ``min_period`` /
+            ``max_period``; for a case that states none of them, its stroke and period
+            rounded to the run's dtype, so a float32 run of such a case may differ from its
+            sweep's members in the last bits of the layout: state the keys for members equal
+            to stand-alone runs).
+        batch_axis: for a set-up whose step runs under ``jax.vmap(..., axis_name=batch_axis)``
+            (sweeps, vmapped rollouts, multi-target calibration): the neighbour rebuild is
+            then decided once per batch (``_neighbors``). Default None: a single run.
+        adjoint: how reverse mode differentiates the rates, "autodiff" or "pair_symmetric"
+            (``sphjax._adjoint``; the latter cannot be used in forward mode).
+
+    Returns:
+        A ``sphjax.Setup`` (frozen): ``case``; ``layout`` (particle positions [m], kinds,
+        masses [kg]; ``layout.n_particles``, ``layout.n_fluid``); ``const`` (SPH constants:
+        ``h`` [m], ``c0`` [m/s], ``rho0`` [kg/m^3], ...); ``dt``, the time step [s];
+        ``steps_per_output``, time steps per record (``run.output_dt`` / ``dt``);
+        ``n_outputs``, records after t = 0; ``params``, the case's wavemaker parameters
+        (``WavemakerParams``); ``dtype``; and the jittable step functions (``init_fn``,
+        ``step_fn``, ``refresh_fn``, ``observe``).
+
+    Raises ``sphjax.CaseError`` for an invalid case file, ``TypeError`` for an envelope that
+    is not an ``Envelope``.
+
+    Example::
+
+        import sphjax
+
+        setup = sphjax.prepare("experiments/tiny_flume.toml")
+        print(setup.layout.n_particles, setup.dt)  # particles, time step [s]
+        result = sphjax.simulate(setup)  # compiles, then runs to run.t_end
+        eta = result.records["eta"]  # (n_outputs + 1, n_gauges) [m]
+        slower = setup.params._replace(period=setup.params.period * 1.1)
+        again = sphjax.simulate(setup, slower)  # no recompilation
     """
+    if isinstance(case, str | os.PathLike):
+        from ._config import load_case
+
+        case = load_case(case)
     if envelope is not None and not isinstance(envelope, Envelope):
-        raise TypeError(f"envelope = {envelope!r}: expected a sphjax._wavemaker.Envelope or None")
+        raise TypeError(f"envelope = {envelope!r}: expected a sphjax.Envelope or None")
     dtype = resolve_dtype(case.solver.dtype)
     const = constants_from_case(case)
     rates_fn = rates_function(adjoint, const)
@@ -255,8 +298,9 @@ def make_chunk(setup: Setup, outputs_per_chunk: int):
 
 @dataclasses.dataclass
 class RunResult:
-    """Raw result of a forward run: times [s], observation records {name: (T, ...)} and run
-    facts (``RunFacts``; a plain dict of the same keys for a run loaded from a file)."""
+    """Raw result of a forward run (``sphjax.simulate``): times [s], observation records
+    {name: (T, ...)}, run facts (``RunFacts``; a plain dict of the same keys for a run loaded
+    from a file), particle snapshots and the final state; see ``simulate``."""
 
     setup: Setup
     times: np.ndarray
@@ -315,12 +359,41 @@ def simulate(
     params: WavemakerParams | None = None,
     progress: bool | None = None,
     initial_velocity=None,
-):
-    """Run ``setup`` forward; returns a ``RunResult`` (``facts['complete']`` tells if it ended).
+) -> RunResult:
+    """Run ``setup`` forward from rest to ``run.t_end`` (``sphjax.simulate``).
 
-    initial_velocity: (n_fluid, 2) velocity [m/s] of the fluid particles at t = 0, in the
-    layout's order (``setup.layout.position[:n_fluid]``); default rest. The density stays
-    hydrostatic and the cached rates are recomputed for the moving state.
+    Arguments:
+        setup: a ``sphjax.Setup`` from ``sphjax.prepare``; its compiled chunks are kept on it,
+            so a second run of the same set-up does not compile again.
+        params: the wavemaker parameters (``sphjax.WavemakerParams``: stroke [m], period [s],
+            phase [rad], ramp_periods); default ``setup.params``, the case's own. Other
+            parameters must stay within the set-up's envelope (the paddle's room and the
+            time step were sized for it); they are traced, so they do not recompile.
+        progress: show a progress bar; default the case's ``run.progress``.
+        initial_velocity: (n_fluid, 2) velocity [m/s] of the fluid particles at t = 0, in the
+            layout's order (``setup.layout.position[:n_fluid]``); default rest. The density
+            stays hydrostatic and the cached rates are recomputed for the moving state.
+
+    Returns:
+        A ``sphjax.RunResult``: ``times`` (n_outputs + 1,) [s], from t = 0 every
+        ``run.output_dt``; ``records``, {name: (T, ...) array} of the observations
+        (``eta`` [m] per gauge; ``u``, ``w`` [m/s] and ``p`` [Pa] per probe; the energies
+        [J/m]; ``paddle_x`` [m], ``paddle_force`` [N/m], ``paddle_power`` [W/m]);
+        ``facts`` (``RunFacts``: ``complete``, ``status``, ``status_reason``, ``dt``,
+        timings, ...); ``snapshots`` (particle fields every ``run.snapshot_dt``, if set);
+        ``state``, the final particle state. ``sphjax.to_dataset(result)`` gives the
+        ``xarray.Dataset`` that ``sphjax.run`` returns.
+
+    Unlike ``sphjax.run`` it raises nothing on a blow-up (NaN, runaway density) or Ctrl-C:
+    ``facts["status"]`` is then "failed" or "interrupted" (``facts["complete"]`` false,
+    ``facts["status_reason"]`` says why) and the records stop before the failure.
+
+    Example::
+
+        setup = sphjax.prepare(sphjax.load_case("experiments/tiny_flume.toml"))
+        result = sphjax.simulate(setup, progress=False)
+        assert result.facts["complete"], result.facts["status_reason"]
+        ds = sphjax.to_dataset(result)
     """
     case = setup.case
     params = setup.params if params is None else params
