@@ -70,9 +70,9 @@ def kernel_times(case, members: int, mode: str, repeats: int, window) -> dict:
     import jax
     import jax.numpy as jnp
 
+    from sphjax import make_rollout
     from sphjax._calibrate import make_member_step, window_weights
     from sphjax._neighbors import MEMBER_AXIS
-    from sphjax._rollout import make_rollout
 
     gauge = case.gauges.x[0]
     single = make_rollout(case, max_stroke=0.08)
@@ -103,8 +103,8 @@ def calibrate_times(case, members: int, mode: str, window) -> dict:
     import numpy as np
 
     import sphjax
+    from sphjax import make_rollout
     from sphjax._calibrate import make_height_fn, window_weights
-    from sphjax._rollout import make_rollout
 
     gauge = case.gauges.x[0]
     ro = make_rollout(case, max_stroke=0.08)

@@ -123,7 +123,7 @@ def rollout_case(n_target: int, steps: int, output_dt: float, dtype: str):
     sys.path.insert(0, HERE)
     from throughput import flume_case
 
-    from sphjax._simulate import case_envelope, prepare
+    from sphjax import case_envelope, prepare
 
     case = flume_case(n_target, dtype).with_overrides({"run.output_dt": output_dt})
     s0 = case.wavemaker.resolved_stroke(case.tank.depth)

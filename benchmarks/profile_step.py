@@ -77,8 +77,8 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
 
+    from sphjax import prepare
     from sphjax._physics import compute_rates
-    from sphjax._simulate import prepare
 
     setup = prepare(flume_case(args.n_target, "float32", args.integrator))
     lay, search, params = setup.layout, setup.search, setup.params

@@ -190,7 +190,7 @@ def batched_step_time(setup, strokes, steps: int, repeats: int, batched: bool = 
 
 def sweep_scaling(n, dtype, t_end, batches, repeats, kernel_steps) -> dict:
     import sphjax
-    from sphjax._simulate import prepare
+    from sphjax import prepare
 
     case = flume_case(n, dtype).with_overrides({"run.t_end": t_end, "run.progress": False})
     period = case.wavemaker.period

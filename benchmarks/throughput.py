@@ -52,7 +52,7 @@ def flume_case(n_target: int, dtype: str, integrator: str = "symplectic", bounda
 
 
 def measure(case, seconds: float) -> dict:
-    from sphjax._simulate import prepare
+    from sphjax import prepare
 
     setup = prepare(case)
     n = setup.layout.n_particles

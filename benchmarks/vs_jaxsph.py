@@ -25,7 +25,7 @@ would be re-allocated and the call redone, untimed (the counts are reported).
 The case (what is matched)
 --------------------------
 * Geometry and particles: IDENTICAL particle positions in both codes. sphjax's still-tank
-  layout (``sphjax._simulate.prepare`` of a case with no wavemaker: length 4 x depth, depth
+  layout (``sphjax.prepare`` of a case with no wavemaker: length 4 x depth, depth
   0.5 m, 3 boundary layers in bed, end wall and the fixed paddle wall, walls 0.25 depth above
   the still-water level, open top) is written to an .npz file; the JAX-SPH runner builds its
   case from those positions (walls tagged SOLID_WALL), so ``n_particles`` is equal by
@@ -142,7 +142,7 @@ def make_case(nz: int, integrator: str = "symplectic"):
 
 def choose_setup(n_target: int, integrator: str = "symplectic"):
     """sphjax Setup of the still tank whose particle count is closest to ``n_target``."""
-    from sphjax._simulate import prepare
+    from sphjax import prepare
 
     # fluid ~ ASPECT nz^2, walls ~ LAYERS (ASPECT + 2 (1 + WALL_ABOVE)) nz
     a, b = ASPECT, LAYERS * (ASPECT + 2 * (1 + WALL_ABOVE))
@@ -505,7 +505,7 @@ def main(argv=None) -> int:
     sj_verlet_timer = None
     if not args.no_verlet:
         log("sphjax (integrator = 'verlet'): compiling and warming up ...")
-        from sphjax._simulate import prepare
+        from sphjax import prepare
 
         verlet_setup = prepare(setup.case.with_overrides({"solver.integrator": "verlet"}))
         assert verlet_setup.layout.n_particles == n
@@ -513,7 +513,7 @@ def main(argv=None) -> int:
     sj_one_timer = None
     if not args.no_one_device and setup.execution.row_devices > 1:
         log("sphjax (row_devices = 1: pair sums on one device): compiling and warming up ...")
-        from sphjax._simulate import prepare
+        from sphjax import prepare
 
         one_setup = prepare(setup.case.with_overrides({"solver.row_devices": 1}))
         sj_one_timer = SphjaxTimer(one_setup, steps, args.warmup_steps)

@@ -37,7 +37,8 @@ if TYPE_CHECKING:
 
 
 class SimulationError(RuntimeError):
-    """A run that could not go on (blow-up); ``records`` holds what was computed before it."""
+    """A run that could not go on (blow-up); ``result`` holds what was computed before it
+    (from ``sphjax.run`` and ``sphjax.sweep``: the Dataset of the records before the failure)."""
 
     def __init__(self, message: str, result=None):
         super().__init__(message)

@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax import prepare
 from sphjax._adjoint import pair_symmetric_rates, rates_function
 from sphjax._calibrate import make_height_fn, window_weights
 from sphjax._neighbors import MEMBER_AXIS
 from sphjax._physics import compute_rates, make_hydrostatic_density
 from sphjax._rollout import check_health, make_rollout
-from sphjax._simulate import prepare
 
 
 def flume(t_end=0.6, **solver):

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax import prepare, simulate
 from sphjax._boundary import BOUNDARY_SCHEMES, adami_wall_density
 from sphjax._config import Solver
 from sphjax._geometry import FLUID, PADDLE, WALL
 from sphjax._kernel import WENDLAND
 from sphjax._physics import pressure
-from sphjax._simulate import prepare, simulate
 from sphjax._state import ESCAPED, OK
 
 RHO0, G = 1000.0, 9.81

@@ -9,8 +9,8 @@ import pytest
 import xarray as xr
 
 import sphjax
+from sphjax import prepare, simulate
 from sphjax._geometry import FLUID, PADDLE, WALL, bed_elevation, build_layout
-from sphjax._simulate import prepare, simulate
 
 
 def _case(**sections):

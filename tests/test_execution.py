@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax import prepare, simulate
 from sphjax._adjoint import pair_symmetric_rates
 from sphjax._physics import (
     AUTO_BLOCK,
@@ -19,7 +20,6 @@ from sphjax._physics import (
     shepard_filter,
 )
 from sphjax._physics import execution as execution_module
-from sphjax._simulate import prepare, simulate
 
 
 def flume(t_end=0.1, **solver):

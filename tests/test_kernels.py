@@ -183,7 +183,7 @@ def test_thesis_kernels_keep_a_still_tank_hydrostatic(solver):
     Gaussian at h = 1.3 dp (support 3.9 dp) +0.1 % (0.4 %). The Gaussian at h = 1.6 dp reaches
     4.8 dp into 2-dp walls: -1.9 % and rms 1.5 %, close to the limit (-0.6 %, 0.3 % with 4
     layers), so the smaller h is the one checked."""
-    from sphjax._simulate import prepare, simulate
+    from sphjax import prepare, simulate
 
     result = simulate(prepare(_case(solver=solver)))
     assert result.facts["complete"]

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import sphjax
-from sphjax._simulate import prepare, simulate
+from sphjax import prepare, simulate
 
 
 def _case(capacity):

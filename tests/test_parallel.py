@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax import prepare
 from sphjax._adjoint import _bwd
 from sphjax._parallel import (
     ENV_CPU_DEVICES,
@@ -28,7 +29,6 @@ from sphjax._parallel import (
     resolve_row_devices,
 )
 from sphjax._physics import compute_rates, make_hydrostatic_density, shepard_filter
-from sphjax._simulate import prepare
 
 TWO = len(jax.local_devices()) >= 2
 needs_two = pytest.mark.skipif(not TWO, reason="one local device: run in a process with two")

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax import prepare
 from sphjax._geometry import FLUID
 from sphjax._physics import DIV_SURFACE, DIV_VICINITY, compute_rates
-from sphjax._simulate import prepare
 
 A, U = 2.0, 0.1  # shifting coefficient [-]; flow speed [m/s]
 

@@ -16,9 +16,9 @@ import pytest
 import xarray as xr
 
 import sphjax
+from sphjax import prepare, simulate
 from sphjax._facts import RunFacts
 from sphjax._observe import OBSERVATION_NAMES
-from sphjax._simulate import prepare, simulate
 from sphjax._sweep import sweep
 
 PERIODS, STROKES = [0.8, 1.0], [0.02, 0.04]

@@ -183,8 +183,7 @@ def test_quick_case_passes(quick, case):
 
 
 def test_a_stored_run_is_reused_only_for_the_same_configuration(tmp_path):
-    from sphjax import load_case
-    from sphjax._simulate import prepare
+    from sphjax import load_case, prepare
     from sphjax.validation._common import run_case_cached
 
     case = load_case(TINY_FLUME, {"run.t_end": 0.4, "run.snapshot_dt": 0.2})

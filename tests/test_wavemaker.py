@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax import prepare, simulate
 from sphjax._geometry import PADDLE
-from sphjax._simulate import prepare, simulate
 
 TINY = Path(__file__).resolve().parents[1] / "experiments" / "tiny_flume.toml"
 
@@ -495,7 +495,7 @@ def test_envelope_keys_are_validated():
 
 
 def test_case_envelope_defaults_to_the_case_and_make_rollout_keeps_its_arguments():
-    from sphjax._simulate import case_envelope
+    from sphjax import case_envelope
 
     case = sphjax.Case.from_dict(
         {

@@ -32,8 +32,8 @@ import sys
 import numpy as np
 import xarray as xr
 
-from sphjax._analysis import first_harmonic, mean_paddle_power, steady_height, steady_window
-from sphjax._theory import group_speed, wavenumber
+from sphjax import first_harmonic, group_speed, mean_paddle_power, steady_window, wavenumber
+from sphjax._analysis import steady_height
 
 SECTIONS = (0.04, 0.08, 0.16, 0.25, 0.37, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)  # [wavelengths]
 

@@ -23,7 +23,7 @@ import sys
 import numpy as np
 import xarray as xr
 
-from sphjax._analysis import first_harmonic
+from sphjax import first_harmonic
 
 N_BANDS = 8
 SETTLE_PERIODS = 3.0  # fit after this many periods [-]

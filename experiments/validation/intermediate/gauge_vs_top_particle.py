@@ -20,8 +20,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import numpy as np
 import wave_damping_study as wds
 
-from sphjax._analysis import steady_window
-from sphjax._theory import linear_velocity_amplitudes
+from sphjax import linear_velocity_amplitudes, steady_window
 from sphjax.validation._common import run_case
 
 T, dp, H = 0.8, 0.02, 0.04

@@ -25,7 +25,7 @@ import dataclasses
 import json
 import sys
 
-from sphjax._config import parse_set_arguments
+from sphjax import parse_set_arguments
 from sphjax.validation import _waves
 
 

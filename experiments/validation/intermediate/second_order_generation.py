@@ -25,7 +25,7 @@ import time
 import numpy as np
 
 import sphjax
-from sphjax._analysis import first_harmonic, steady_window
+from sphjax import first_harmonic, steady_window
 from sphjax.validation._common import run_case
 
 PERIOD, HEIGHT, DEPTH, LENGTH, T_END = 1.5, 0.05, 0.2, 10.0, 13.5

@@ -54,7 +54,7 @@ import numpy as np
 from wave_damping_study import VARIANTS as DAMPING_VARIANTS
 
 import sphjax
-from sphjax._simulate import prepare, simulate
+from sphjax import prepare, simulate
 
 PERIOD, DEPTH, ALPHA = 0.8, 0.2, 0.003
 VARIANTS = {

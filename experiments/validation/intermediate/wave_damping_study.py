@@ -17,7 +17,8 @@ import json
 import sys
 import time
 
-from sphjax._analysis import first_harmonic, steady_height
+from sphjax import first_harmonic
+from sphjax._analysis import steady_height
 from sphjax.validation import _waves
 from sphjax.validation._common import run_case
 
