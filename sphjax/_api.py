@@ -9,6 +9,7 @@ import xarray as xr
 
 from ._config import Case, load_case
 from ._output import snapshots_to_dataset, to_dataset, write_netcdf
+from ._precision import x64_scope
 from ._simulate import SimulationError, prepare, simulate
 
 
@@ -40,6 +41,11 @@ def run(
     warning.
     """
     case = _as_case(case, overrides)
+    with x64_scope(case):  # float64 cases: x64 for this run only
+        return _run(case, progress, snapshots)
+
+
+def _run(case: Case, progress, snapshots) -> xr.Dataset:
     if snapshots is not None and case.run.snapshot_dt is None:
         raise ValueError(
             f"snapshots = {str(snapshots)!r}: requires run.snapshot_dt in the case (e.g. 0.5 s)"
@@ -55,6 +61,6 @@ def run(
     if result.facts["status"] == "interrupted":
         warnings.warn(
             f"run interrupted at t = {float(ds.time[-1]):.3f} s: returning the records so far",
-            stacklevel=2,
+            stacklevel=3,
         )
     return ds

@@ -24,6 +24,7 @@ from ._adjoint import covers
 from ._analysis import first_harmonic, gauge_index, steady_window, window_shortfall
 from ._neighbors import MEMBER_AXIS
 from ._physics import constants_from_case
+from ._precision import x64_for
 from ._rollout import Rollout, check_health, make_rollout
 from ._theory import piston_stroke
 
@@ -115,6 +116,13 @@ def make_member_step(rollout: Rollout, gauge_x: float, mode: str):
     return member
 
 
+def _case_of(case, *args, **kwargs):
+    from ._api import _as_case
+
+    return _as_case(case)
+
+
+@x64_for(_case_of)
 def calibrate(
     case,
     target_height,

@@ -37,6 +37,7 @@ from ._adjoint import RATES_NAME
 from ._analysis import gauge_index
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
+from ._precision import require_x64, x64_for, x64_scope
 from ._simulate import Setup, case_envelope, prepare, resolve_dtype, states_envelope
 from ._wavemaker import WavemakerParams
 
@@ -68,6 +69,15 @@ class Rollout:
     adjoint: str = "autodiff"
 
     def __call__(self, params: WavemakerParams):
+        # A float64 rollout runs in x64 mode: called on values, it enters the scope itself;
+        # traced (jax.grad, jit, vmap) outside x64 it raises, as the caller's own arithmetic
+        # (the loss, its cotangents) would be float32.
+        if any(isinstance(leaf, jax.core.Tracer) for leaf in jax.tree.leaves(params)):
+            require_x64(self.setup.case, "a float64 rollout was traced (jax.grad, jit, vmap)")
+        with x64_scope(self.setup.case):
+            return self._call(params)
+
+    def _call(self, params: WavemakerParams):
         try:
             return self.fn(params)
         except TypeError as err:
@@ -89,9 +99,10 @@ class Rollout:
 
     def with_params(self, **values) -> WavemakerParams:
         """The case's parameters with some replaced, e.g. ``with_params(stroke=0.1)``."""
-        return self.params._replace(
-            **{k: jnp.asarray(v, self.setup.dtype) for k, v in values.items()}
-        )
+        with x64_scope(self.setup.case):
+            return self.params._replace(
+                **{k: jnp.asarray(v, self.setup.dtype) for k, v in values.items()}
+            )
 
     def gauge_index(self, gauge_x: float) -> int:
         return gauge_index(self.setup.case.gauges.x, gauge_x)
@@ -102,6 +113,7 @@ def _divisor_near(n: int, target: float) -> int:
     return min(divisors, key=lambda d: (abs(d - target), d))
 
 
+@x64_for(lambda case, *args, **kwargs: case)
 def make_rollout(
     case,
     *,

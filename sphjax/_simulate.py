@@ -27,6 +27,7 @@ from ._neighbors import NeighborSearch, make_neighbor_search
 from ._observe import make_observer
 from ._physics import Execution, SPHConstants, constants_from_case, stable_time_step
 from ._physics.execution import platform_execution
+from ._precision import require_x64, x64_for
 from ._state import SPHState
 from ._treatments import Health
 from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, Piston, WavemakerParams, regular_envelope
@@ -68,9 +69,9 @@ class Setup:
 
 
 def resolve_dtype(name: str):
-    """JAX dtype for solver.dtype; float64 switches on JAX's x64 mode."""
+    """JAX dtype for solver.dtype; float64 must run in x64 mode (``sphjax._precision``)."""
     if name == "float64":
-        jax.config.update("jax_enable_x64", True)
+        require_x64(name, "a float64 case was resolved")
         return jnp.float64
     return jnp.float32
 
@@ -132,6 +133,7 @@ def states_envelope(case) -> bool:
     return any(getattr(wm, key) is not None for key in wm.ENVELOPE_KEYS)
 
 
+@x64_for(lambda case, *args, **kwargs: case)
 def prepare(
     case,
     envelope: Envelope | None = None,
@@ -310,6 +312,7 @@ def _set_fluid_velocity(setup: Setup, state: SPHState, nbrs, params, velocity) -
     return jax.jit(setup.refresh_fn)(state, nbrs, params)
 
 
+@x64_for(lambda setup, *args, **kwargs: setup.case)
 def simulate(
     setup: Setup,
     params: WavemakerParams | None = None,

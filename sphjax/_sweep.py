@@ -40,6 +40,7 @@ from ._config import RESOLVED_WAVEMAKER_KEYS, Case, CaseError, load_case
 from ._engine import Program, progress_bar, run
 from ._neighbors import MEMBER_AXIS
 from ._output import VARIABLES, _versions, record_coords
+from ._precision import x64_for
 from ._simulate import SimulationError, _chunk_size, case_envelope, make_chunk, prepare
 from ._theory import piston_stroke
 from ._wavemaker import EXCURSION_TERMS, WavemakerParams, paddle_excursion
@@ -218,6 +219,7 @@ def _program(case: Case) -> _Program:
     return prog
 
 
+@x64_for(lambda case, *args, **kwargs: case)
 def _run_batch(
     case: Case,
     periods,

@@ -1,5 +1,5 @@
-"""Test-session set-up: float64 is available (cases still choose their own dtype), each
-pytest-xdist worker uses one JAX CPU device, and the session shares a persistent compilation
+"""Test-session set-up: x64 stays off, as users get it (the ``x64`` fixtures switch it on for
+a test or a module; float64 cases scope it themselves), each pytest-xdist worker uses one JAX CPU device, and the session shares a persistent compilation
 cache of its own.
 
 sphjax declares one JAX CPU device per core (``sphjax._parallel``). With one xdist worker
@@ -34,8 +34,8 @@ if _CACHE_DIR not in os.environ and "PYTEST_XDIST_WORKER" not in os.environ:
 os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0.3")
 
 import jax  # noqa: E402
+import pytest  # noqa: E402
 
-jax.config.update("jax_enable_x64", True)
 # JAX reads the two variables when it is first imported; set them again in case a plugin
 # imported it before this file.
 jax.config.update("jax_compilation_cache_dir", os.environ[_CACHE_DIR])
@@ -43,3 +43,18 @@ jax.config.update(
     "jax_persistent_cache_min_compile_time_secs",
     float(os.environ["JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS"]),
 )
+
+
+@pytest.fixture
+def x64():
+    """JAX's x64 mode for one test (``jax.enable_x64``), off again after it."""
+    with jax.enable_x64(True):
+        yield
+
+
+@pytest.fixture(scope="module")
+def x64_module():
+    """JAX's x64 mode for a module's tests and fixtures: ``pytestmark =
+    pytest.mark.usefixtures("x64_module")``."""
+    with jax.enable_x64(True):
+        yield

@@ -51,11 +51,16 @@ def gradient_case():
 
 def _gradient() -> dict:
     import jax
-    import jax.numpy as jnp
 
     import sphjax
 
-    rollout = sphjax.make_rollout(gradient_case())
+    with jax.enable_x64(True):  # a float64 rollout traced under jax.grad needs x64
+        return _gradient_records(sphjax.make_rollout(gradient_case()))
+
+
+def _gradient_records(rollout) -> dict:
+    import jax
+    import jax.numpy as jnp
 
     def objective(stroke, period):
         obs, _ = rollout(rollout.with_params(stroke=stroke, period=period))
