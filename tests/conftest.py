@@ -1,6 +1,6 @@
 """Test-session set-up: x64 stays off, as users get it (the ``x64`` fixtures switch it on for
-a test or a module; float64 cases scope it themselves), each pytest-xdist worker uses one JAX CPU device, and the session shares a persistent compilation
-cache of its own.
+a test or a module; float64 cases scope it themselves), each pytest-xdist worker uses one JAX
+CPU device, and the session shares a persistent compilation cache of its own.
 
 sphjax declares one JAX CPU device per core (``sphjax._parallel``). With one xdist worker
 per core, a worker splitting its pair sums over every core would compete with the others,
