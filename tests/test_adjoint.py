@@ -22,6 +22,8 @@ from sphjax._physics import compute_rates, make_hydrostatic_density
 from sphjax._rollout import check_health, make_rollout
 from sphjax._simulate import prepare
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 
 def flume(t_end=0.6, **solver):
     return sphjax.Case.from_dict(

@@ -14,6 +14,8 @@ from sphjax._physics import pressure
 from sphjax._simulate import prepare, simulate
 from sphjax._state import ESCAPED, OK
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 RHO0, G = 1000.0, 9.81
 
 

@@ -12,6 +12,8 @@ import sphjax
 from sphjax._geometry import FLUID, PADDLE, WALL, bed_elevation, build_layout
 from sphjax._simulate import prepare, simulate
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 
 def _case(**sections):
     base = {

@@ -21,6 +21,8 @@ from sphjax._physics import (
 from sphjax._physics import execution as execution_module
 from sphjax._simulate import prepare, simulate
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 
 def flume(t_end=0.1, **solver):
     return sphjax.Case.from_dict(

@@ -19,6 +19,8 @@ from sphjax._integrator import OK
 from sphjax._neighbors import MEMBER_AXIS
 from sphjax._rollout import check_health, make_rollout
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 STROKE, PERIOD, GAUGE, WINDOW = 0.03, 0.8, 0.6, (1.2, 2.0)
 
 

@@ -14,6 +14,8 @@ from sphjax import KERNELS, CaseError, Kernel, get_kernel, register_kernel
 from sphjax._kernel import wendland_1d
 from sphjax._kernel.quadratic import Q_MIN
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 # What each kernel's W does at its cut-off, as a fraction of W(0): the compact kernels vanish
 # there smoothly; the Gaussian is truncated at 3h without a shift, so it steps by exp(-9).
 _CUTOFF_STEP = {"gaussian": math.exp(-9.0)}

@@ -6,6 +6,8 @@ import pytest
 import sphjax
 from sphjax._simulate import prepare, simulate
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 
 def _case(capacity):
     return sphjax.Case.from_dict(
@@ -89,7 +91,7 @@ def test_jax_md_package_init_is_not_run_but_a_later_import_works():
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-3000:]
 
 
-# jax-md's own list without cells, under float64 (the suite enables it), warns of an int64
+# jax-md's own list without cells, under float64 (x64_module), warns of an int64
 # scatter into int32 indices in its pruning: its behaviour, not sphjax's.
 @pytest.mark.filterwarnings("ignore:scatter inputs have incompatible types:FutureWarning")
 def test_jitted_allocation_equals_jax_mds_own():

@@ -30,6 +30,8 @@ from sphjax._parallel import (
 from sphjax._physics import compute_rates, make_hydrostatic_density, shepard_filter
 from sphjax._simulate import prepare
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 TWO = len(jax.local_devices()) >= 2
 needs_two = pytest.mark.skipif(not TWO, reason="one local device: run in a process with two")
 

@@ -22,6 +22,12 @@ pytestmark = pytest.mark.skipif(
 )
 
 
+def _float32_values(da) -> bool:
+    """Records are stored as float64: a float32 run's values are exactly float32 numbers."""
+    values = np.asarray(da)
+    return bool(np.array_equal(values, values.astype(np.float32)))
+
+
 def _x64_is_off():
     return not jax.config.read("jax_enable_x64") and jnp.zeros(1).dtype == jnp.float32
 
@@ -29,7 +35,7 @@ def _x64_is_off():
 def test_a_float64_run_leaves_the_process_in_float32():
     assert _x64_is_off()
     ds = sphjax.run(TINY, overrides=FLOAT64)
-    assert ds["eta"].dtype == np.float64 and ds["paddle_x"].dtype == np.float64
+    assert not _float32_values(ds["eta"]) and not _float32_values(ds["paddle_x"])
     assert _x64_is_off()
 
 
@@ -37,12 +43,14 @@ def test_float32_and_float64_cases_in_one_process_keep_their_own_dtypes():
     before = sphjax.run(TINY, overrides=SHORT)
     double = sphjax.run(TINY, overrides=FLOAT64)
     after = sphjax.run(TINY, overrides=SHORT)
-    assert before["eta"].dtype == after["eta"].dtype == np.float32
-    assert double["eta"].dtype == np.float64
+    assert _float32_values(before["eta"]) and _float32_values(after["eta"])
+    assert not _float32_values(double["eta"])
     np.testing.assert_array_equal(before["eta"], after["eta"])
     sweep = sphjax.sweep(TINY, period=[0.8], stroke=[0.03, 0.04])
     sweep64 = sphjax.sweep(sphjax.load_case(TINY, FLOAT64), period=[0.8], stroke=[0.03, 0.04])
-    assert sweep["eta"].dtype == np.float32 and sweep64["eta"].dtype == np.float64
+    assert _float32_values(sweep["eta"]) and not _float32_values(sweep64["eta"])
+    raw = simulate(prepare(sphjax.load_case(TINY, SHORT))).records["eta"]
+    assert np.asarray(raw).dtype == np.float32
     assert _x64_is_off()
 
 

@@ -17,6 +17,8 @@ from sphjax._geometry import FLUID
 from sphjax._physics import DIV_SURFACE, DIV_VICINITY, compute_rates
 from sphjax._simulate import prepare
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 A, U = 2.0, 0.1  # shifting coefficient [-]; flow speed [m/s]
 
 

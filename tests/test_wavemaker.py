@@ -12,6 +12,8 @@ import sphjax
 from sphjax._geometry import PADDLE
 from sphjax._simulate import prepare, simulate
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 TINY = Path(__file__).resolve().parents[1] / "experiments" / "tiny_flume.toml"
 
 
