@@ -41,6 +41,7 @@ from ._config import RESOLVED_WAVEMAKER_KEYS, Case, CaseError, load_case
 from ._engine import Program, progress_bar, run
 from ._neighbors import MEMBER_AXIS
 from ._output import VARIABLES, _versions, record_coords
+from ._precision import x64_for
 from ._simulate import SimulationError, _chunk_size, case_envelope, make_chunk, prepare
 from ._theory import piston_stroke
 from ._wavemaker import EXCURSION_TERMS, WavemakerParams, paddle_excursion
@@ -214,6 +215,7 @@ def _program_of(case_json: str) -> _Program:
     return _Program(setup, size, fns)
 
 
+@x64_for(lambda case, *args, **kwargs: case)
 def _run_batch(
     case: Case,
     periods,

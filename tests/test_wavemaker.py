@@ -12,6 +12,8 @@ import sphjax
 from sphjax import prepare, simulate
 from sphjax._geometry import PADDLE
 
+pytestmark = pytest.mark.usefixtures("x64_module")  # float64 below the entry points
+
 TINY = Path(__file__).resolve().parents[1] / "experiments" / "tiny_flume.toml"
 
 
