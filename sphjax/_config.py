@@ -39,6 +39,7 @@ from sphjax._geometry import bed_elevation
 from sphjax._integrator import INTEGRATORS
 from sphjax._kernel import KERNELS, get_kernel
 from sphjax._theory import GRAVITY, madsen_second_order, piston_stroke
+from sphjax._timestep import TIME_STEPS
 from sphjax._wavemaker import EXCURSION_TERMS, paddle_excursion
 
 __all__ = [
@@ -515,6 +516,10 @@ class Solver(_Section):
             the values are the names in ``sphjax._integrator.INTEGRATORS``.
         verlet_euler_every: steps between the Verlet scheme's Euler steps [-], >= 1
             (DualSPHysics' ``VerletSteps``, default 40); used by "verlet" only.
+        time_step: "fixed" (equal steps from the bound at rest) or "variable" (each step
+            from the Monaghan & Kos 1999 criteria of the flow, SPHysics' variable step:
+            forward runs with the symplectic integrator only); the values are the names in
+            ``sphjax._timestep.TIME_STEPS``.
         artificial_viscosity: Monaghan alpha [-], >= 0.
         laminar_viscosity: kinematic viscosity [m^2/s], >= 0.
         density_diffusion: delta-SPH coefficient delta [-], in [0, 1]; 0 = off.
@@ -559,6 +564,7 @@ class Solver(_Section):
     cfl: float = _field("float", 0.2, _interval(0.0, 0.5, lo_open=True))
     integrator: str = _field("str", "symplectic", _one_of(*INTEGRATORS))
     verlet_euler_every: int = _field("int", 40, _interval(1))
+    time_step: str = _field("str", "fixed", _Registered(TIME_STEPS))
     artificial_viscosity: float = _field("float", 0.01, _NON_NEGATIVE)
     laminar_viscosity: float = _field("float", 0.0, _NON_NEGATIVE, "m^2/s")
     density_diffusion: float = _field("float", 0.1, _FRACTION)
@@ -576,6 +582,13 @@ class Solver(_Section):
     max_density_deviation: float = _field("float", 0.3, _interval(0.0, 1.0, lo_open=True))
     max_escaped_fraction: float = _field("float", 0.01, _FRACTION)
     boundary: str = _field("str", "dynamic", _one_of(*BOUNDARY_SCHEMES))
+
+    def _validate(self) -> None:
+        allowed = TIME_STEPS[self.time_step].integrators
+        if allowed is not None and self.integrator not in allowed:
+            names = ", ".join(repr(a) for a in allowed)
+            rule = f"needs solver.integrator in {names}, not {self.integrator!r}"
+            raise _fail("solver.time_step", self.time_step, rule)
 
 
 # --------------------------------------------------------------------------- case

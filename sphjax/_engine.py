@@ -165,7 +165,7 @@ def run(
             failed = program.failure(new_state)
             if failed is not None:
                 failed_member, fail_step = failed
-                keep = min(keep, max(0, fail_step // spo - done))
+                keep = min(keep, setup.time_step.records_before(fail_step, spo, done))
                 status, reason = "failed", program.message(new_state, *failed)
             records.append(_keep(obs, n, slice(keep)))
             if failed is not None:
@@ -188,7 +188,8 @@ def run(
     axis = 0 if n is None else 1
     recs = {k: np.concatenate([r[k] for r in records], axis=axis) for k in records[0]}
     n_records = recs["paddle_x"].shape[axis]
-    n_steps = (n_records - 1) * spo
+    steps = setup.time_step.step_facts(state, n_records, spo, setup.dt) if n is None else {}
+    n_steps = steps.pop("n_steps", (n_records - 1) * spo)
     k_nbrs = capacity(nbrs)
     facts = RunFacts(
         complete=status == "complete",
@@ -200,7 +201,7 @@ def run(
         n_fluid=setup.layout.n_fluid,
         n_boundary=setup.layout.n_boundary,
         n_steps=n_steps,
-        dt=setup.dt,
+        **{"dt": setup.dt, **steps},
         wall_time_s=wall,
         compile_time_s=compile_s,
         stepping_time_s=stepping_s,

@@ -29,21 +29,21 @@ def blow_up_message(fail_step: int, dt: float, reason: str, member: str | None =
 class RunFacts(Mapping):
     """What a run did. Times in seconds, rates per second; counts are plain ints.
 
-    complete: reached ``run.t_end``; status: one of ``STATUSES``; status_reason: why it did
-    not complete ("" if it did), e.g. ``blow_up_message``'s text;
-    failed_member: a batch's first failing member (its index, -1 if none); n_members: the
-    members of a batch; n_particles, n_fluid, n_boundary: particles of one member;
-    n_steps: time steps of the kept records; dt: time step [s]; steps_per_output: time steps
-    per record (batches); wall_time_s: whole run [s]; compile_time_s: compiling the chunks
-    [s]; stepping_time_s: running the kept chunks [s]; particle_steps_per_s: particles
-    advanced per second of stepping, all members; neighbor_capacity: neighbours stored per
-    particle at the end; pair_block: particles per block of the pair sums; row_devices:
-    devices the pair sums of one member are split over; neighbor_reallocations: lists
-    re-allocated after an overflow; n_devices: devices a batch is sharded over; n_escaped:
-    particles that left the domain, all members; h_m: smoothing length [m]; c0_m_s: speed of
-    sound [m/s]; versions: (name, version) pairs of the software and device (batches);
-    scheduler: "local" or "dask" (sweeps); n_tasks, n_workers, members_per_task: a Dask
-    sweep's split.
+    complete: reached ``run.t_end``; status: one of ``STATUSES``; status_reason: why it did not
+    complete ("" if it did), e.g. ``blow_up_message``'s text; failed_member: a batch's first
+    failing member (its index, -1 if none); n_members: the members of a batch; n_particles,
+    n_fluid, n_boundary: particles of one member; n_steps: time steps of the kept records; dt:
+    time step [s] (the mean of a variable-step run); time_step, dt_min, dt_mean: a variable-step
+    run's rule ("variable"), smallest and mean step [s]; steps_per_output: time steps per record
+    (batches); wall_time_s: whole run [s]; compile_time_s: compiling the chunks [s];
+    stepping_time_s: running the kept chunks [s]; particle_steps_per_s: particles advanced per
+    second of stepping, all members; neighbor_capacity: neighbours stored per particle at the
+    end; pair_block: particles per block of the pair sums; row_devices: devices the pair sums of
+    one member are split over; neighbor_reallocations: lists re-allocated after an overflow;
+    n_devices: devices a batch is sharded over; n_escaped: particles that left the domain, all
+    members; h_m: smoothing length [m]; c0_m_s: speed of sound [m/s]; versions: (name, version)
+    pairs of the software and device (batches); scheduler: "local" or "dask" (sweeps); n_tasks,
+    n_workers, members_per_task: a Dask sweep's split.
     """
 
     complete: bool
@@ -56,6 +56,9 @@ class RunFacts(Mapping):
     n_boundary: int
     n_steps: int
     dt: float
+    time_step: str | None = None
+    dt_min: float | None = None
+    dt_mean: float | None = None
     steps_per_output: int | None = None
     wall_time_s: float
     compile_time_s: float

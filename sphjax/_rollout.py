@@ -38,6 +38,7 @@ from ._analysis import gauge_index
 from ._integrator import OK, STATUS_MESSAGES
 from ._neighbors import capacity, did_overflow
 from ._simulate import Setup, case_envelope, prepare, resolve_dtype, states_envelope
+from ._timestep import require_fixed
 from ._wavemaker import WavemakerParams
 
 SAVED_IN_STEP = jax.checkpoint_policies.save_only_these_names(RATES_NAME)
@@ -144,6 +145,7 @@ def make_rollout(
     envelope = case_envelope(
         case, max_stroke=max_stroke, min_period=min_period, max_period=max_period, dtype=legacy
     )
+    require_fixed(case, "make_rollout (differentiated rollouts, calibration)")
     setup = prepare(case, envelope, batch_axis=batch_axis, adjoint=adjoint)
     n_out = setup.n_outputs
     # Reverse mode keeps ~ n_out / seg + seg * steps_per_output carries: balance the two.

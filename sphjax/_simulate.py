@@ -28,6 +28,7 @@ from ._observe import make_observer
 from ._physics import Execution, SPHConstants, constants_from_case, stable_time_step
 from ._physics.execution import platform_execution
 from ._state import SPHState
+from ._timestep import Fixed, TimeStep, time_step_of
 from ._treatments import Health
 from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, Piston, WavemakerParams, regular_envelope
 
@@ -65,6 +66,9 @@ class Setup:
     # structure), shared by every run of this set-up and by copies made with
     # ``dataclasses.replace`` for other wavemaker parameters: such runs compile once.
     cache: dict = dataclasses.field(default_factory=dict, repr=False)
+    # The time-step rule (``sphjax._timestep``, solver.time_step); ``dt`` is then its cap's
+    # base, and ``steps_per_output`` the fixed steps per record.
+    time_step: TimeStep = Fixed()
 
 
 def resolve_dtype(name: str):
@@ -201,7 +205,8 @@ def prepare(
         rates_fn=rates_fn, execution=execution,
     )  # fmt: skip
     integrator = INTEGRATORS[case.solver.integrator].from_case(case.solver)
-    init_fn, step_fn, refresh_fn = integrator.build(model, dt)
+    time_step = time_step_of(case.solver)
+    init_fn, step_fn, refresh_fn = time_step.wrap(model, dt, integrator.build(model, dt))
     observe = make_observer(
         layout,
         const,
@@ -226,6 +231,7 @@ def prepare(
         dtype,
         execution,
         model=model,
+        time_step=time_step,
     )
 
 
@@ -235,6 +241,9 @@ def make_chunk(setup: Setup, outputs_per_chunk: int):
     A scan over ``outputs_per_chunk`` records, each a scan over ``steps_per_output`` steps.
     Only ``params`` and the state are traced, so new parameters do not recompile.
     """
+    variable = setup.time_step.make_chunk(setup, outputs_per_chunk)
+    if variable is not None:
+        return jax.jit(variable)
     step_fn, observe, dt = setup.step_fn, setup.observe, setup.dt
 
     def chunk(state: SPHState, nbrs, params: WavemakerParams):
@@ -283,7 +292,7 @@ def _snapshot(setup: Setup, state: SPHState) -> dict:
     pos, vel = np.asarray(state.position)[:n], np.asarray(state.velocity)[:n]
     rho = np.asarray(state.density)[:n]
     return {
-        "time": float(state.step) * setup.dt,
+        "time": float(state.step) * setup.dt if state.clock is None else float(state.clock[0]),
         "x": pos[:, 0],
         "z": pos[:, 1],
         "u": vel[:, 0],

@@ -34,6 +34,7 @@ STATUS_MESSAGES = {
         "status",
         "fail_step",
         "previous",
+        "clock",
     ],
     meta_fields=[],
 )
@@ -47,7 +48,8 @@ class SPHState:
     that left the domain (parked in the graveyard); step: step count (time = step * dt);
     status: 0 ok, else the first failure code (see ``STATUS_MESSAGES``); fail_step: step at
     which it failed (-1 if none); previous: (velocity, density) one step earlier, kept by the
-    Verlet scheme (None for the symplectic one).
+    Verlet scheme (None for the symplectic one); clock: (time [s], smallest step so far [s])
+    of a variable-step run (``sphjax._timestep.Variable``), None with fixed steps.
     """
 
     position: jnp.ndarray
@@ -61,6 +63,7 @@ class SPHState:
     status: jnp.ndarray
     fail_step: jnp.ndarray
     previous: tuple | None = None
+    clock: tuple | None = None
 
     def replace(self, **kw) -> SPHState:
         return dataclasses.replace(self, **kw)

@@ -42,6 +42,7 @@ from ._neighbors import MEMBER_AXIS
 from ._output import VARIABLES, _versions, record_coords
 from ._simulate import SimulationError, _chunk_size, case_envelope, make_chunk, prepare
 from ._theory import piston_stroke
+from ._timestep import require_fixed
 from ._wavemaker import EXCURSION_TERMS, WavemakerParams, paddle_excursion
 
 __all__ = ["sweep"]
@@ -202,6 +203,7 @@ def _program(case: Case) -> _Program:
     key = case.to_json(resolved=False)
     prog = _PROGRAMS.pop(key, None)
     if prog is None:
+        require_fixed(case, "a sweep")
         setup = prepare(case, case_envelope(case), batch_axis=MEMBER_AXIS)
         dtype, size = setup.dtype, _chunk_size(setup, None)
         fns = (

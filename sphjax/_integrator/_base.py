@@ -4,7 +4,9 @@ An integrator is a frozen dataclass of its options whose ``build(model, dt)`` re
 ``(init_fn, step_fn, refresh_fn)`` in the style of jax-md:
 
 - ``init_fn(nbrs, params) -> SPHState`` at rest with cached rates;
-- ``step_fn(state, nbrs, params) -> (state, nbrs)``: one step of ``dt`` [s];
+- ``step_fn(state, nbrs, params) -> (state, nbrs)``: one step of ``dt`` [s]; an integrator
+  that allows variable steps (``sphjax._timestep.Variable``) takes ``dt=`` and ``t=`` (the
+  step's start time [s]) keywords, jax-md style;
 - ``refresh_fn(state, nbrs, params) -> state`` with its cached rates recomputed (after a
   neighbour-list re-allocation).
 

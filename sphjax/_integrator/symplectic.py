@@ -27,9 +27,13 @@ class Symplectic(Integrator):
     def build(self, model, dt: float):
         dt = model_dt(model, dt)
 
-        def step_fn(state, nbrs, params):
-            t = self.time(state, dt)
-            half = 0.5 * dt
+        def step_fn(state, nbrs, params, **kwargs):
+            # jax-md style: a variable-step run passes this step's dt [s] and its start time
+            # t [s] (``sphjax._timestep``); by default dt is the fixed one, t = step * dt.
+            t = kwargs.pop("t", None)
+            t = self.time(state, dt) if t is None else t
+            dt_step = kwargs.pop("dt", dt)
+            half = 0.5 * dt_step
             # Predictor to n + 1/2.
             pos_half = state.position + half * (state.velocity + state.drift)
             vel_half = state.velocity + half * state.acceleration
@@ -42,11 +46,11 @@ class Symplectic(Integrator):
                 pos_half, vel_half, rho_half, nbrs, state.active, params, t + half
             )
             # Corrector to n + 1.
-            vel = state.velocity + dt * acc_half
-            pos = state.position + dt * (0.5 * (vel + state.velocity) + drift_half)
-            eps = -(drho_half / rho_half) * dt
+            vel = state.velocity + dt_step * acc_half
+            pos = state.position + dt_step * (0.5 * (vel + state.velocity) + drift_half)
+            eps = -(drho_half / rho_half) * dt_step
             rho = state.density * (2.0 - eps) / (2.0 + eps)
-            return model.finish(state, pos, vel, rho, nbrs, params, t + dt)
+            return model.finish(state, pos, vel, rho, nbrs, params, t + dt_step)
 
         return model.init, step_fn, self.refresh(model, dt)
 
