@@ -44,6 +44,7 @@ from ._output import VARIABLES, _versions, record_coords
 from ._precision import x64_for
 from ._simulate import SimulationError, _chunk_size, case_envelope, make_chunk, prepare
 from ._theory import piston_stroke
+from ._timestep import require_fixed
 from ._wavemaker import EXCURSION_TERMS, WavemakerParams, paddle_excursion
 
 __all__ = ["sweep"]
@@ -197,6 +198,7 @@ def _program(case: Case) -> _Program:
     """The (cached) program of a case's static set-up (the case alone sizes it): repeated
     sweeps of one case, such as the tasks a Dask worker runs one after the other, compile
     once per batch shape."""
+    require_fixed(case, "a sweep")
     return _program_of(case.to_json(resolved=False))
 
 
