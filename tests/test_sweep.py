@@ -107,7 +107,7 @@ def test_vmapped_sweep_equals_separate_runs(local):
                 )
 
 
-def test_second_order_members_move_with_their_own_madsen_term():
+def test_second_order_members_move_with_their_own_madsen_term(x64):
     """With ``wavemaker.order = 2`` each member's paddle adds Madsen's term of its own period
     and stroke (e2 is computed in the step from the member's parameters)."""
     import jax
