@@ -28,7 +28,7 @@ from ._neighbors import NeighborSearch, make_neighbor_search
 from ._observe import make_observer
 from ._physics import Execution, SPHConstants, constants_from_case, stable_time_step
 from ._physics.execution import platform_execution
-from ._precision import require_x64, x64_for
+from ._precision import require_x64, x64_for, x64_scope
 from ._state import SPHState
 from ._timestep import Fixed, TimeStep, time_step_of
 from ._treatments import Health
@@ -143,7 +143,6 @@ def states_envelope(case) -> bool:
     return any(getattr(wm, key) is not None for key in wm.ENVELOPE_KEYS)
 
 
-@x64_for(lambda case, *args, **kwargs: case)
 def prepare(
     case: Case | str | os.PathLike,
     envelope: Envelope | None = None,
@@ -202,6 +201,11 @@ def prepare(
         from ._config import load_case
 
         case = load_case(case)
+    with x64_scope(case):
+        return _prepare(case, envelope, batch_axis, adjoint)
+
+
+def _prepare(case: Case, envelope: Envelope | None, batch_axis: str | None, adjoint: str) -> Setup:
     if envelope is not None and not isinstance(envelope, Envelope):
         raise TypeError(f"envelope = {envelope!r}: expected a sphjax.Envelope or None")
     dtype = resolve_dtype(case.solver.dtype)

@@ -89,7 +89,7 @@ def test_paddle_power_is_the_biesel_wave_energy_flux():
 
 
 @pytest.mark.parametrize("gamma", [7.0, 1.0])
-def test_specific_elastic_energy_is_the_integral_of_p_over_rho_squared(gamma):
+def test_specific_elastic_energy_is_the_integral_of_p_over_rho_squared(gamma, x64):
     const = SPHConstants(
         kernel=None, h=0.01, c0=14.0, rho0=RHO0, gamma=gamma, gravity=G, alpha=0.0,
         nu=0.0, delta=0.0, xsph=0.0, shepard_every=0,
