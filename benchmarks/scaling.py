@@ -95,9 +95,9 @@ def size_scaling(sizes, dtype, seconds) -> dict:
 
 
 def _clear_caches():
-    import sphjax._sweep as sw
+    from sphjax._batch import _program_of
 
-    sw._program_of.cache_clear()
+    _program_of.cache_clear()
     jax.clear_caches()
 
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import functools
 import json
 import math
 import numbers
@@ -31,25 +30,19 @@ import time
 import warnings
 from typing import Any
 
-import jax
-import jax.numpy as jnp
 import numpy as np
 import xarray as xr
 
 from ._analysis import steady_height
+from ._batch import run_batch
 from ._config import RESOLVED_WAVEMAKER_KEYS, Case, CaseError, load_case
-from ._engine import Program, progress_bar, run
-from ._neighbors import MEMBER_AXIS
-from ._output import VARIABLES, _versions, record_coords
-from ._precision import x64_for
-from ._simulate import SimulationError, _chunk_size, case_envelope, make_chunk, prepare
+from ._dask import run_dask
+from ._output import VARIABLES, record_coords
+from ._simulate import SimulationError, case_envelope
 from ._theory import piston_stroke
-from ._timestep import require_fixed
-from ._wavemaker import EXCURSION_TERMS, WavemakerParams, paddle_excursion
+from ._wavemaker import EXCURSION_TERMS, paddle_excursion
 
 __all__ = ["sweep"]
-
-_DASK_HINT = "pip install sphjax[dask]"
 
 
 # --------------------------------------------------------------------------- arguments
@@ -154,237 +147,6 @@ def _check_envelope(case: Case, periods, grid) -> None:
         f"sweep's, so every member equals a stand-alone run of the case. Set {keys} in the "
         f"case (e.g. sphjax.sweep(case.with_overrides({{{overrides}}}), ...))"
     )
-
-
-# --------------------------------------------------------------------------- the vmapped run
-
-
-def _batch_params(case: Case, periods, strokes, dtype) -> WavemakerParams:
-    wm = case.wavemaker
-    n = len(periods)
-    return WavemakerParams(
-        stroke=jnp.asarray(strokes, dtype),
-        period=jnp.asarray(periods, dtype),
-        phase=jnp.full((n,), wm.phase, dtype),
-        ramp_periods=jnp.full((n,), wm.ramp_periods, dtype),
-    )
-
-
-def _force_rebuild(search):
-    """Jitted vmapped ``(positions (B, N, 2), template) -> lists``: each member's list rebuilt
-    from its own positions with the template's (shared, static) capacities."""
-
-    def rebuild(position, template):
-        # The template's errors start clear: only this member's rebuild may flag an overflow.
-        clear = dataclasses.replace(
-            template,
-            error=dataclasses.replace(template.error, code=jnp.zeros_like(template.error.code)),
-        )
-        return search.rebuild(position, clear)
-
-    return jax.jit(jax.vmap(rebuild, in_axes=(0, None)))
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
-class _Program:
-    """A sweep's static set-up and its jitted, vmapped pieces (compiled per batch shape)."""
-
-    setup: Any
-    size: int  # records per chunk
-    fns: tuple  # chunk, init, refresh, observe, rebuild
-
-
-def _program(case: Case) -> _Program:
-    """The (cached) program of a case's static set-up (the case alone sizes it): repeated
-    sweeps of one case, such as the tasks a Dask worker runs one after the other, compile
-    once per batch shape."""
-    require_fixed(case, "a sweep")
-    return _program_of(case.to_json(resolved=False))
-
-
-@functools.lru_cache(maxsize=4)  # a program holds compiled code: keep a few cases only
-def _program_of(case_json: str) -> _Program:
-    case = Case.from_dict(json.loads(case_json))
-    setup = prepare(case, case_envelope(case), batch_axis=MEMBER_AXIS)
-    dtype, size = setup.dtype, _chunk_size(setup, None)
-    fns = (
-        jax.jit(jax.vmap(make_chunk(setup, size), axis_name=MEMBER_AXIS)),
-        jax.jit(jax.vmap(setup.init_fn)),
-        jax.jit(jax.vmap(setup.refresh_fn)),
-        jax.jit(jax.vmap(lambda s, p: setup.observe(s, p, jnp.zeros((), dtype)))),
-        _force_rebuild(setup.search),
-    )
-    return _Program(setup, size, fns)
-
-
-@x64_for(lambda case, *args, **kwargs: case)
-def _run_batch(
-    case: Case,
-    periods,
-    strokes,
-    *,
-    labels=None,
-    progress: bool = False,
-    devices=None,
-) -> dict:
-    """Run the members (periods[b], strokes[b]) as one vmapped program on the local devices.
-
-    Returns {"times", "records" {name: (B, T, ...)}, "facts"}; a blow-up ends the run early
-    (records up to the failure, ``facts['status'] = 'failed'`` and the reason).
-    """
-    chosen = devices is not None
-    devices = list(jax.local_devices() if devices is None else devices)
-    n_dev = len(devices)
-    if (chosen or n_dev > 1) and case.solver.row_devices != 1:
-        # The members are sharded over the devices (or placed on the one chosen): each
-        # member's pair sums stay on its own device.
-        case = case.with_overrides({"solver.row_devices": 1})
-    prog = _program(case)
-    setup = prog.setup
-    dtype, search = setup.dtype, setup.search
-    n_members = len(periods)
-    n_batch = math.ceil(n_members / n_dev) * n_dev
-    pad = n_batch - n_members
-    params = _batch_params(
-        case, list(periods) + [periods[-1]] * pad, list(strokes) + [strokes[-1]] * pad, dtype
-    )
-    labels = labels or [
-        f"period = {p:g} s, stroke = {s:g} m" for p, s in zip(periods, strokes, strict=True)
-    ]
-
-    if n_dev > 1:
-        mesh = jax.sharding.Mesh(np.asarray(devices), ("batch",))
-        sharding = jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("batch"))
-
-        def place(tree):
-            return jax.device_put(tree, sharding)
-    else:
-
-        def place(tree):
-            return jax.device_put(tree, devices[0])
-
-    chunk, init, refresh, observe, rebuild = prog.fns
-    started = time.perf_counter()
-    params = place(params)
-    nbrs1 = search.allocate(jnp.asarray(setup.layout.position, dtype))
-    nbrs = place(jax.tree.map(lambda a: jnp.broadcast_to(a, (n_batch,) + a.shape), nbrs1))
-    state = place(init(nbrs, params))  # every leaf batch-sharded: one chunk compile
-    program = Program(
-        setup,
-        prog.size,
-        chunk,
-        observe=observe,
-        refresh=lambda state, nbrs, params: place(refresh(state, nbrs, params)),
-        labels=tuple(labels),
-        # Every member on the one bigger list: each rebuilt from its own positions.
-        spread=lambda state, template: place(rebuild(state.position, template)),
-        rate_prefix=f"{n_members} member{'s' * (n_members > 1)}, ",
-    )
-    out = run(program, state, nbrs, params, started=started, progress=progress)
-    facts = dataclasses.replace(
-        out.facts,
-        steps_per_output=setup.steps_per_output,
-        n_devices=n_dev,
-        versions=tuple(_versions().items()),
-    )
-    return {"times": out.times, "records": out.records, "facts": facts}
-
-
-def _sweep_task(case_json: str, periods, strokes, labels) -> dict:
-    """A Dask task: the local vmapped sweep of some members (NumPy results)."""
-    case = Case.from_dict(json.loads(case_json))
-    return _run_batch(case, periods, strokes, labels=labels, progress=False)
-
-
-def _run_dask(
-    case,
-    periods,
-    strokes,
-    *,
-    labels,
-    client,
-    per_task,
-    progress,
-):
-    try:
-        import distributed
-    except ImportError as error:
-        raise ImportError(
-            f"scheduler = 'dask' needs dask.distributed, which is not installed: {_DASK_HINT}"
-        ) from error
-    if client is None:
-        try:
-            client = distributed.default_client()
-        except ValueError:
-            raise ValueError(
-                "client = None: scheduler = 'dask' needs a dask.distributed.Client "
-                "(pass client=..., or create one first)"
-            ) from None
-    n_members = len(periods)
-    n_workers = max(1, len(client.nthreads()))
-    if per_task is None:
-        per_task = math.ceil(n_members / n_workers)
-    case_json = case.to_json(resolved=False)
-    futures = []
-    starts = range(0, n_members, per_task)
-    for a in starts:
-        sl = slice(a, a + per_task)
-        futures.append(
-            client.submit(
-                _sweep_task,
-                case_json,
-                list(periods[sl]),
-                list(strokes[sl]),
-                list(labels[sl]),
-                pure=False,
-            )
-        )
-    bar = progress_bar(n_members, progress, "sweep members", "{n}/{total} members")
-    sizes = {f.key: len(periods[a : a + per_task]) for f, a in zip(futures, starts, strict=True)}
-    try:
-        for future in distributed.as_completed(futures):
-            if future.status == "error":
-                future.result()  # re-raises the task's error here
-            if bar is not None:
-                bar.update(sizes[future.key])
-        parts = client.gather(futures)
-    except BaseException:
-        client.cancel(futures)
-        raise
-    finally:
-        if bar is not None:
-            bar.close()
-    n_records = min(len(p["times"]) for p in parts)
-    records = {
-        k: np.concatenate([p["records"][k][:, :n_records] for p in parts])
-        for k in parts[0]["records"]
-    }
-    facts = [p["facts"] for p in parts]
-    merged = {}
-    failed = [i for i, f in enumerate(facts) if f.status != "complete"]
-    if failed:  # the task that stopped first, and its member counted over the tasks
-        first = min(failed, key=lambda i: len(parts[i]["times"]))
-        offset = sum(f.n_members for f in facts[:first])
-        merged.update(
-            complete=False,
-            status=facts[first].status,
-            status_reason=facts[first].status_reason,
-            failed_member=offset + facts[first].failed_member,
-        )
-    facts = dataclasses.replace(
-        facts[0],
-        **merged,
-        compile_time_s=max(f.compile_time_s for f in facts),
-        neighbor_capacity=max(f.neighbor_capacity for f in facts),
-        neighbor_reallocations=sum(f.neighbor_reallocations for f in facts),
-        n_steps=(n_records - 1) * facts[0].steps_per_output,
-        n_members=n_members,
-        n_escaped=sum(f.n_escaped for f in facts),
-        n_tasks=len(parts),
-        n_workers=n_workers,
-        members_per_task=per_task,
-    )
-    return {"times": parts[0]["times"][:n_records], "records": records, "facts": facts}
 
 
 # --------------------------------------------------------------------------- the Dataset
@@ -551,7 +313,7 @@ def sweep(
     progress = case.run.progress if progress is None else progress
     wall0 = time.perf_counter()
     if scheduler == "dask":
-        run = _run_dask(
+        run = run_dask(
             case,
             flat_p,
             flat_s,
@@ -561,7 +323,7 @@ def sweep(
             progress=progress,
         )
     else:
-        run = _run_batch(
+        run = run_batch(
             case,
             flat_p,
             flat_s,

@@ -312,7 +312,7 @@ def test_height_sweep_converts_per_period_and_measures_heights(monkeypatch):
         facts = RunFacts(**facts | {"status_reason": "", "n_members": n})
         return {"times": t, "records": records, "facts": facts}
 
-    monkeypatch.setattr(sw, "_run_batch", fake_run_batch)
+    monkeypatch.setattr(sw, "run_batch", fake_run_batch)
     long_tank = _case(
         {
             "tank.length": 40.0,
