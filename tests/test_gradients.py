@@ -232,3 +232,22 @@ def test_adami_boundary_gradient_matches_finite_differences():
     assert fwd == pytest.approx(rev, rel=1e-6)
     assert rev == pytest.approx(fd, rel=0.05)
     assert rev > 0.3  # a real response: the gauge height grows with the stroke
+
+
+def test_checkpointing_changes_neither_value_nor_gradient():
+    """``make_rollout(checkpoint=False)`` keeps every residual instead of recomputing
+    segments and steps in reverse mode: the records and the stroke derivative are the same
+    computation, equal to round-off (1e-10 relative, float64)."""
+    case = small_case().with_overrides({"run.t_end": 0.4})
+    out = {}
+    for checkpoint in (True, False):
+        rollout = make_rollout(case, checkpoint=checkpoint)
+
+        def eta_sum(stroke, rollout=rollout):
+            obs, _ = rollout(rollout.with_params(stroke=stroke))
+            return jnp.sum(obs["eta"] ** 2)
+
+        value, grad = jax.value_and_grad(eta_sum)(STROKE)
+        out[checkpoint] = float(value), float(grad)
+    assert out[True][1] != 0.0
+    np.testing.assert_allclose(out[False], out[True], rtol=1e-10)
