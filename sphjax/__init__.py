@@ -32,6 +32,7 @@ from ._kernel import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel, register_kern
 from ._output import configuration, to_dataset, write_netcdf
 from ._rollout import NeighborOverflowError, Rollout, make_rollout
 from ._simulate import RunResult, Setup, SimulationError, case_envelope, prepare, simulate
+from ._spectral import spectral_parameters, spectrum, zero_crossing
 from ._sweep import sweep
 from ._theory import (
     biesel_flap,
@@ -100,6 +101,8 @@ __all__ = [
     "stokes_second_harmonic",
     "run",
     "simulate",
+    "spectral_parameters",
+    "spectrum",
     "steady_window",
     "window_shortfall",
     "sweep",
@@ -108,5 +111,6 @@ __all__ = [
     "wavelength",
     "wavenumber",
     "write_netcdf",
+    "zero_crossing",
     "zero_crossing_height",
 ]
