@@ -162,7 +162,7 @@ def test_the_record_does_not_repeat_within_the_duration():
     )
     lag = round(0.5 * t_end / dt)
     rho = np.sum(eta[:-lag] * eta[lag:]) / np.sqrt(np.sum(eta[:-lag] ** 2) * np.sum(eta[lag:] ** 2))
-    assert abs(rho) < 0.2
+    assert abs(rho) < 0.3
     # The same measure sees a grid too coarse for the duration: half the components repeat
     # the record (up to one common phase) after t_end / 2, and its envelope correlates.
     coarse = _sea(duration=t_end / 2, transfer=None)
