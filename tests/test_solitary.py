@@ -98,3 +98,16 @@ def test_paddle_signal_is_differentiable_in_the_height():
     # The stroke too: d S / d H = S / (2 H).
     grad = float(jax.grad(lambda h: solitary_paddle(h, D).stroke)(H))
     assert grad == pytest.approx(float(goring_stroke(H, D)) / (2 * H), rel=1e-12)
+
+
+def test_paddle_signal_sizes_an_envelope():
+    from sphjax._wavemaker import Envelope, Piston
+
+    paddle = solitary_paddle(H, D)
+    envelope = Envelope.of(paddle.signal)
+    assert envelope.max_excursion == pytest.approx(float(paddle.excursion), rel=1e-9)
+    # The fastest paddle: the crest's depth-averaged velocity c H / (d + H).
+    c = float(solitary_celerity(H, D))
+    assert envelope.max_speed == pytest.approx(c * H / (D + H), rel=1e-4)
+    x, v, _ = Piston().motion(paddle.signal, 0.5 * paddle.duration)
+    assert float(x) == pytest.approx(0.5 * float(paddle.excursion), rel=1e-9)

@@ -263,3 +263,13 @@ def test_focused_group_starts_quietly_or_is_refused():
     assert abs(float(x0)) < 0.01 * float(np.sum(group.paddle))
     with pytest.raises(ValueError, match="start_tolerance"):
         _group(focus_time=2.0)
+
+
+def test_components_drive_a_piston_and_size_an_envelope():
+    sea = _sea()
+    piston = sphjax._wavemaker.Piston()
+    x, v, a = piston.motion(sea.signal, 5.0)
+    np.testing.assert_allclose([x, v, a], sea.signal.kinematics(5.0), rtol=1e-6)
+    envelope = sphjax._wavemaker.Envelope.of(sea.signal)
+    assert envelope.max_excursion == pytest.approx(np.sum(sea.paddle), rel=1e-5)
+    assert envelope.min_period == pytest.approx(1.0 / sea.frequency[-1], rel=1e-5)
