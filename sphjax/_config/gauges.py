@@ -11,6 +11,7 @@ from ._fields import (
 )
 
 
+@dataclasses.dataclass(frozen=True)
 class Gauges(_Section):
     """Free-surface gauges.
 

@@ -18,6 +18,7 @@ from ._fields import (
     _Section,
 )
 
+# Entries that ``Case.to_dict(resolved=True)`` derives from the wavemaker's keys.
 RESOLVED_WAVEMAKER_KEYS = ("resolved_stroke", "resolved_second_order_amplitude")
 
 
