@@ -51,11 +51,13 @@ from ._theory import (
     wavenumber,
 )
 from ._wavemaker import Envelope, PaddleLaw, WavemakerParams, paddle_acceleration, paddle_motion
+from ._wavemaker.waves import WAVES, linear_elevation
 
 __all__ = [
     "CUBIC",
     "CalibrationResult",
     "KERNELS",
+    "WAVES",
     "WENDLAND",
     "Case",
     "CaseError",
@@ -83,6 +85,7 @@ __all__ = [
     "first_harmonic",
     "get_kernel",
     "group_speed",
+    "linear_elevation",
     "linear_velocity_amplitudes",
     "load_case",
     "madsen_second_order",

@@ -83,6 +83,12 @@ def record_coords(case, times) -> dict:
     }
 
 
+def _stroke(params) -> dict:
+    """``stroke_m`` [m] of regular waves' parameters (other wave types have no one stroke)."""
+    stroke = getattr(params, "stroke", None)
+    return {} if stroke is None else {"stroke_m": float(stroke)}
+
+
 def to_dataset(result) -> xr.Dataset:
     """Gauge/probe/energy records of a ``RunResult`` as an ``xarray.Dataset``."""
     case = result.setup.case
@@ -98,7 +104,7 @@ def to_dataset(result) -> xr.Dataset:
         "title": f"sphjax wave-flume run: {case.name}",
         "configuration": case.to_json(),
         **{k: _attr(v) for k, v in result.facts.items()},
-        "stroke_m": float(result.setup.params.stroke),
+        **_stroke(result.setup.params),
         "h_m": result.setup.const.h,
         "c0_m_s": result.setup.const.c0,
         **_versions(),

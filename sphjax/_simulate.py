@@ -86,9 +86,15 @@ def resolve_dtype(name: str):
     return jnp.float32
 
 
-def default_params(case, dtype=None) -> WavemakerParams:
-    """Wavemaker parameters of ``case`` (stroke resolved from the target height via Biesel)."""
+def default_params(case, dtype=None):
+    """Wavemaker parameters of ``case``: for regular waves a ``WavemakerParams`` (stroke
+    resolved from the target height via Biesel), else the dynamic PyTree of its wave type
+    (``sphjax._wavemaker.waves``: a ``Harmonics`` or ``Sampled`` signal)."""
     wm = case.wavemaker
+    if wm.waves != "regular":
+        from ._wavemaker.waves import WAVES
+
+        return WAVES[wm.waves].params(case, dtype)
     stroke = wm.resolved_stroke(case.tank.depth, case.solver.gravity)
     period = wm.period if wm.period is not None else 1.0
     return WavemakerParams.create(stroke, period, wm.phase, wm.ramp_periods, dtype)
@@ -120,6 +126,17 @@ def case_envelope(
     (``prepare``); stated keys and arguments are used as given.
     """
     wm, depth, g = case.wavemaker, case.tank.depth, case.solver.gravity
+    if wm.waves != "regular":  # the wave type's own envelope (its motion over the run)
+        given = {"max_stroke": max_stroke, "min_period": min_period, "max_period": max_period}
+        stated = [k for k, v in given.items() if v is not None]
+        if stated:
+            raise ValueError(
+                f"{stated[0]} = {given[stated[0]]!r}: regular waves only; the envelope of "
+                f"wavemaker.waves = {wm.waves!r} follows from its motion over the run"
+            )
+        from ._wavemaker.waves import WAVES
+
+        return WAVES[wm.waves].envelope(case)
 
     def own(value):  # a default taken from the case's parameters
         return float(value) if dtype is None else float(jnp.asarray(value, dtype))
@@ -138,8 +155,11 @@ def case_envelope(
 
 def states_envelope(case) -> bool:
     """Whether ``case`` states any of ``wavemaker.max_stroke`` / ``min_period`` /
-    ``max_period``."""
+    ``max_period`` (true for the wave types other than "regular": their envelope is their
+    motion's)."""
     wm = case.wavemaker
+    if wm.waves != "regular":
+        return True
     return any(getattr(wm, key) is not None for key in wm.ENVELOPE_KEYS)
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import tomllib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -14,7 +13,8 @@ from sphjax._boundary import BOUNDARY_SCHEMES
 from sphjax._geometry import bed_elevation
 from sphjax._kernel import get_kernel
 from sphjax._theory import madsen_second_order
-from sphjax._wavemaker import EXCURSION_TERMS, paddle_excursion
+from sphjax._wavemaker.waves import WAVES
+from sphjax._wavemaker.waves.file import resolve_motion_file
 
 from ._fields import (
     CaseError,
@@ -40,7 +40,8 @@ class Case:
 
     Cross-section rules: gauges lie in [0, tank.length]; probes have x in [0, tank.length] and z
     in [-tank.depth, tank.wall_top]; a given wavemaker.paddle_height exceeds tank.depth; the
-    paddle excursion S0 / 2 (plus |e2| with wavemaker.order = 2) is below tank.length.
+    paddle excursion S0 / 2 (plus |e2| with wavemaker.order = 2) is below tank.length; each
+    wave type's own rules (``sphjax._wavemaker.waves``: ``WAVES[wavemaker.waves].validate``).
     """
 
     name: str = "case"
@@ -103,34 +104,7 @@ class Case:
                 f"= {self.solver.h_factor:g}, {why}"
             )
             raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
-        g = self.solver.gravity
-        stroke = wavemaker.resolved_stroke(depth, g)
-        if wavemaker.max_stroke is not None and wavemaker.max_stroke < stroke:
-            rule = f"must be >= the case's stroke {stroke:g} [m]"
-            raise _fail("wavemaker.max_stroke", wavemaker.max_stroke, rule)
-        excursion = float(paddle_excursion(stroke, wavemaker.period, depth, wavemaker.order, g))
-        what = EXCURSION_TERMS[wavemaker.order]
-        if not math.isfinite(excursion) or excursion >= tank.length:
-            key = "stroke" if wavemaker.stroke is not None else "height"
-            rule = (
-                f"the paddle excursion {what} = {excursion:g} m must be < tank.length "
-                f"= {tank.length:g} [m]"
-            )
-            raise _fail(f"wavemaker.{key}", getattr(wavemaker, key), rule)
-        # The envelope's excursion (largest stroke, and Madsen's term over its periods).
-        envelope_stroke = wavemaker.envelope_stroke(depth, g)
-        lo, hi = wavemaker.envelope_periods()
-        excursion = float(
-            max(paddle_excursion(envelope_stroke, p, depth, wavemaker.order, g) for p in (lo, hi))
-        )
-        if not math.isfinite(excursion) or excursion >= tank.length:
-            stated = [k for k in Wavemaker.ENVELOPE_KEYS if getattr(wavemaker, k) is not None]
-            key = stated[0]  # the case's own excursion passed above: some key widened it
-            rule = (
-                f"the paddle excursion {what} = {excursion:g} m must be < tank.length "
-                f"= {tank.length:g} [m]"
-            )
-            raise _fail(f"wavemaker.{key}", getattr(wavemaker, key), rule)
+        WAVES[wavemaker.waves].validate(wavemaker, self)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str | None = None) -> Case:
@@ -175,7 +149,7 @@ class Case:
         """
         out: dict[str, Any] = {"name": self.name}
         out.update({k: getattr(self, k)._to_dict() for k in self.SECTIONS})
-        if resolved:
+        if resolved and self.wavemaker.waves == "regular":
             wm, depth, g = self.wavemaker, self.tank.depth, self.solver.gravity
             stroke = wm.resolved_stroke(depth, g)
             out["wavemaker"]["resolved_stroke"] = stroke
@@ -245,6 +219,7 @@ def load_case(path: str | Path, overrides: Mapping[str, Any] | None = None) -> C
             data = _merge(data, overrides)
         except CaseError as error:
             raise CaseError(f"{path}: {error}") from None
+    data = resolve_motion_file(data, path)  # relative to the case file
     return Case.from_dict(data, source=str(path))
 
 

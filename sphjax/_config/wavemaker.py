@@ -6,6 +6,7 @@ import dataclasses
 from typing import ClassVar
 
 from sphjax._theory import GRAVITY, piston_stroke
+from sphjax._wavemaker.waves import SPECTRUM_NAMES, WAVES
 
 from ._fields import (
     _NON_NEGATIVE,
@@ -15,6 +16,7 @@ from ._fields import (
     _field,
     _interval,
     _one_of,
+    _Registered,
     _Section,
 )
 
@@ -47,6 +49,18 @@ class Wavemaker(_Section):
             Madsen's term with order = 2 (which grows with the period in shallow water) and
             bounds a sweep's periods for that order only.
 
+        waves: the wave type, one of ``sphjax.WAVES`` (default "regular": the keys above).
+            "irregular": a random-phase sea of ``spectrum`` ("jonswap" or
+            "pierson_moskowitz"), ``hs`` [m] (Hm0), ``tp`` [s], ``gamma`` (JONSWAP's, default
+            3.3), ``seed``, ``n_components`` (default: the fewest whose record does not repeat
+            within run.t_end), the band ``f_min`` / ``f_max`` [Hz] (default 0.5/tp, 3/tp) and
+            ``ramp_periods`` (the start-up ramp, in peak periods). "focused": a NewWave group
+            of the spectrum keys with linear ``crest`` [m] at ``focus_x`` [m] at
+            ``focus_time`` [s] (no ramp). "solitary": Goring's piston for a wave of ``height``
+            [m] (piston only, no ramp). "file": the displacement record ``motion_file`` (CSV:
+            a header row, time [s], displacement [m]; relative to the case file).
+            Keys a wave type does not use are errors (``sphjax._wavemaker.waves``).
+
     For kind "none", period, height, stroke, a non-zero phase and a non-default ramp_periods or
     order, and the envelope keys, are errors rather than silently ignored.
     """
@@ -63,12 +77,54 @@ class Wavemaker(_Section):
     max_stroke: float | None = _field("float", None, _POSITIVE, "m")
     min_period: float | None = _field("float", None, _POSITIVE, "s")
     max_period: float | None = _field("float", None, _POSITIVE, "s")
+    waves: str = _field("str", "regular", _Registered(WAVES))
+    spectrum: str | None = _field("str", None, _one_of(*SPECTRUM_NAMES))
+    hs: float | None = _field("float", None, _POSITIVE, "m")
+    tp: float | None = _field("float", None, _POSITIVE, "s")
+    gamma: float | None = _field("float", None, _interval(1.0), "-")
+    seed: int | None = _field("int", None, _interval(0))
+    n_components: int | None = _field("int", None, _interval(1))
+    f_min: float | None = _field("float", None, _POSITIVE, "Hz")
+    f_max: float | None = _field("float", None, _POSITIVE, "Hz")
+    crest: float | None = _field("float", None, _POSITIVE, "m")
+    focus_x: float | None = _field("float", None, unit="m")
+    focus_time: float | None = _field("float", None, _POSITIVE, "s")
+    motion_file: str | None = _field("str", None)
 
     ENVELOPE_KEYS: ClassVar[tuple[str, ...]] = ("max_stroke", "min_period", "max_period")
 
+    # Keys every wave type may use; the others belong to the wave types (``WaveType.keys``).
+    COMMON_KEYS: ClassVar[tuple[str, ...]] = ("kind", "waves", "paddle_height")
+
     def _validate(self) -> None:
+        wave = WAVES[self.waves]
+        defaults = {f.name: f.default for f in dataclasses.fields(self)}
+        if self.waves != "regular":
+            if self.kind == "none":
+                rule = "not allowed when wavemaker.kind = 'none' (a still tank makes no waves)"
+                raise _fail("wavemaker.waves", self.waves, rule)
+            allowed = self.COMMON_KEYS + tuple(wave.keys)
+            for f in dataclasses.fields(self):
+                if f.name not in allowed and getattr(self, f.name) != f.default:
+                    rule = (
+                        f"not used when wavemaker.waves = {self.waves!r} (its keys: "
+                        f"{', '.join(wave.keys)})"
+                    )
+                    raise _fail(f"wavemaker.{f.name}", getattr(self, f.name), rule)
+            for key in wave.required:
+                if getattr(self, key) is None:
+                    rule = f"required when wavemaker.waves = {self.waves!r}"
+                    raise _fail(f"wavemaker.{key}", None, rule)
+            wave.check_section(self)
+            return
+        for key in wave.foreign_keys():
+            if getattr(self, key) != defaults[key]:
+                rule = (
+                    f"not used when wavemaker.waves = 'regular' (it belongs to "
+                    f"{', '.join(repr(n) for n in WAVES if key in WAVES[n].keys)})"
+                )
+                raise _fail(f"wavemaker.{key}", getattr(self, key), rule)
         if self.kind == "none":
-            defaults = {f.name: f.default for f in dataclasses.fields(self)}
             keys = ("period", "height", "stroke", "phase", "ramp_periods", "order")
             for key in keys + self.ENVELOPE_KEYS:
                 if getattr(self, key) != defaults[key]:
@@ -104,7 +160,10 @@ class Wavemaker(_Section):
 
     def resolved_stroke(self, depth: float, g: float = GRAVITY) -> float:
         """Full stroke S0 [m] for still-water depth [m]: the given stroke, else the inverse Biesel
-        stroke for the target height and period (gravity g [m/s^2]); 0.0 for kind "none"."""
+        stroke for the target height and period (gravity g [m/s^2]); 0.0 for kind "none".
+        Regular waves only: None for the other wave types (their motion has no one stroke)."""
+        if self.waves != "regular":
+            return None
         if self.kind == "none":
             return 0.0
         if self.stroke is not None:

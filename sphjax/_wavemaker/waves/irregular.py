@@ -1,0 +1,115 @@
+"""Irregular waves (``wavemaker.waves = "irregular"``): a random-phase sea of a spectrum.
+
+Deterministic amplitudes a_i = sqrt(2 S(f_i) df) and random phases (Tucker et al. 1984) on
+the bins of a band (``sphjax._wavemaker.spectra.irregular_components``), JONSWAP (Hasselmann
+et al. 1973) or Pierson-Moskowitz (1964), rescaled so that Hm0 = 4 sqrt(m0) = hs; each
+component's paddle amplitude is a_i / (H/S)(f_i), H/S the paddle's transfer function (Biesel
+1951). With df <= 1 / run.t_end the record does not repeat within the run.
+
+Keys: spectrum ("jonswap", default, or "pierson_moskowitz"), hs [m], tp [s], gamma (JONSWAP,
+default 3.3; 1 for Pierson-Moskowitz), seed (default 0), n_components (default: the fewest
+with df <= 1 / run.t_end), f_min, f_max [Hz] (default 0.5 / tp, 3 / tp), ramp_periods (the
+start-up ramp, in peak periods, default 2). The dynamic parameters: the ``Harmonics`` signal
+(paddle amplitudes [m], angular frequencies [rad/s], phases [rad], ramp time [s]).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ..envelope import Envelope
+from ..spectra import default_band, irregular_components
+from ._base import WaveType, _transfer, fail, register_wave, run_signal
+
+# The envelope's margin over the largest |x| and |v| sampled over the run (64 points per
+# shortest period undersample a peak by at most 1 - cos(pi / 64) = 0.12 %).
+MARGIN = 1.02
+
+
+class Spectral(WaveType):
+    """What irregular seas and focused groups share: the spectrum keys."""
+
+    spectral_keys = ("spectrum", "tp", "gamma", "n_components", "f_min", "f_max")
+
+    def check_section(self, wm) -> None:
+        spectrum = wm.spectrum or "jonswap"
+        if spectrum == "pierson_moskowitz" and wm.gamma not in (None, 1.0):
+            raise fail(
+                "gamma", wm.gamma, "must be 1 (or left out) for spectrum 'pierson_moskowitz'"
+            )
+        lo, hi = default_band(wm.tp)
+        f_min = lo if wm.f_min is None else wm.f_min
+        f_max = hi if wm.f_max is None else wm.f_max
+        if not f_min < f_max:
+            key = "f_max" if wm.f_max is not None else "f_min"
+            rule = f"the band must have f_min = {f_min:g} < f_max = {f_max:g} [Hz]"
+            raise fail(key, getattr(wm, key), rule)
+        if not f_min < 1.0 / wm.tp < f_max:
+            key = "f_min" if f_min >= 1.0 / wm.tp else "f_max"
+            rule = f"the band [{f_min:g}, {f_max:g}] Hz must hold the peak 1/tp = {1 / wm.tp:g} Hz"
+            raise fail(key, getattr(wm, key), rule)
+
+    @staticmethod
+    def spectrum_args(wm):
+        return wm.spectrum or "jonswap", wm.gamma
+
+    def components(self, case, dtype=None):
+        raise NotImplementedError
+
+    def signal(self, case, dtype=None):
+        return self.components(case, dtype).signal
+
+    params = signal
+
+    def envelope(self, case) -> Envelope:
+        with jax.enable_x64(True):
+            signal = self.signal(case, jnp.float64)
+            shortest = float(np.asarray(signal.min_period()))
+            _, x, v = run_signal(signal, case.run.t_end, shortest)
+        return Envelope(
+            MARGIN * float(np.max(np.abs(x))), MARGIN * float(np.max(np.abs(v))), shortest
+        )
+
+    def longest_period(self, case) -> float:
+        return float(case.wavemaker.tp)
+
+    def check_excursion(self, case, key: str) -> None:
+        """A paddle that stays within the tank (``envelope``), else an error on ``key``."""
+        excursion = self.envelope(case).max_excursion
+        if not excursion < case.tank.length:
+            rule = (
+                f"the paddle's largest excursion over the run, {excursion:g} m, must be < "
+                f"tank.length = {case.tank.length:g} [m]"
+            )
+            raise fail(key, getattr(case.wavemaker, key), rule)
+
+
+class Irregular(Spectral):
+    name = "irregular"
+    keys = ("spectrum", "hs", "tp", "gamma", "seed", "n_components", "f_min", "f_max",
+            "ramp_periods")  # fmt: skip
+    required = ("hs", "tp")
+
+    def components(self, case, dtype=None):
+        wm = case.wavemaker
+        spectrum, gamma = self.spectrum_args(wm)
+        return irregular_components(
+            spectrum, wm.hs, wm.tp, gamma, wm.n_components, wm.f_min, wm.f_max,
+            0 if wm.seed is None else wm.seed, _transfer(case),
+            duration=case.run.t_end, ramp_time=wm.ramp_periods * wm.tp, dtype=dtype,
+        )  # fmt: skip
+
+    def validate(self, wm, case) -> None:
+        try:
+            self.components(case)
+        except ValueError as error:
+            key = "n_components" if wm.n_components is not None else "f_min"
+            rule = f"{error} (the record must not repeat within run.t_end = {case.run.t_end:g} s)"
+            raise fail(key, getattr(wm, key), rule) from None
+        self.check_excursion(case, "hs")
+
+
+IRREGULAR = register_wave(Irregular())
+__all__ = ["IRREGULAR", "Irregular", "MARGIN", "Spectral"]
