@@ -86,7 +86,9 @@ def test_irregular_sph_gauge_follows_linear_theory():
     corr = float(np.corrcoef(sph, lin)[0, 1])
     rms = float(np.sqrt(np.mean((sph - lin) ** 2)) / np.std(lin))
     print(f"irregular SPH vs linear: correlation {corr:.3f}, rms error {rms:.3f} of std")
-    assert corr > 0.8
+    # Measured: correlation 0.925, rms error 0.52 of the record's std (5 particles over the
+    # depth, so 8 per shortest wavelength: the short components are damped and delayed).
+    assert corr > 0.8 and rms < 0.7
 
 
 # --- focused groups -------------------------------------------------------------------------
@@ -149,11 +151,12 @@ def test_solitary_crest_travels_at_the_celerity():
 def test_file_motion_reproduces_the_regular_run():
     regular = sphjax.run("experiments/tiny_flume.toml")
     from_file = sphjax.run("experiments/file_motion.toml")
-    np.testing.assert_allclose(from_file.paddle_x, regular.paddle_x, rtol=0, atol=1e-6)
-    diff = float(np.max(np.abs(from_file.eta - regular.eta)))
-    height = float(np.ptp(regular.eta))
+    np.testing.assert_allclose(from_file.paddle_x.values, regular.paddle_x.values, atol=1e-6)
+    diff = float(np.max(np.abs(from_file.eta.values - regular.eta.values)))
+    height = float(np.ptp(regular.eta.values))
     print(f"file vs regular: paddle_x to 1e-6; max |d eta| {diff:.2e} m of {height:.3g} m")
-    assert diff < 0.02 * height
+    # Measured 1.0e-7 m (float32 round-off; the same time step): a bound of 1e-5 m.
+    assert diff < 1e-5
 
 
 def write(tmp_path, text, name="motion.csv"):
@@ -201,10 +204,20 @@ def test_file_missing_and_relative_to_the_case(tmp_path):
     [
         ({"waves": "irregular", "tp": 1.0}, "wavemaker.hs = None: required"),
         ({"waves": "irregular", "hs": 0.02, "tp": 1.0, "period": 1.0}, "wavemaker.period"),
-        ({"waves": "irregular", "hs": 0.02, "tp": 1.0, "spectrum": "bretschneider"},
-         "wavemaker.spectrum"),  # fmt: skip
-        ({"waves": "irregular", "hs": 0.02, "tp": 1.0, "spectrum": "pierson_moskowitz",
-          "gamma": 3.3}, "wavemaker.gamma"),  # fmt: skip
+        (
+            {"waves": "irregular", "hs": 0.02, "tp": 1.0, "spectrum": "bretschneider"},
+            "wavemaker.spectrum",
+        ),  # fmt: skip
+        (
+            {
+                "waves": "irregular",
+                "hs": 0.02,
+                "tp": 1.0,
+                "spectrum": "pierson_moskowitz",
+                "gamma": 3.3,
+            },
+            "wavemaker.gamma",
+        ),  # fmt: skip
         ({"waves": "irregular", "hs": 0.02, "tp": 1.0, "n_components": 3}, "n_components"),
         ({"waves": "irregular", "hs": 20.0, "tp": 1.0}, "wavemaker.hs = 20.0: the paddle"),
         ({**FOCUSED, "focus_x": 30.0}, "wavemaker.focus_x = 30.0: must be in"),
@@ -243,3 +256,34 @@ def test_signals_are_dynamic_leaves():
     batch = dataclasses.replace(batch, amplitude=batch.amplitude * np.array([[1.0], [2.0]]))
     x = jax.vmap(lambda p: p.displacement(5.0))(batch)
     assert float(x[1]) == pytest.approx(2 * float(x[0]), rel=1e-5)
+
+
+@pytest.mark.slow
+def test_gradient_with_respect_to_component_amplitudes():
+    # d(sum of eta^2 at the gauge over a short rollout) / d(paddle amplitudes): reverse mode
+    # against a central difference for one component, in float64.
+    with jax.enable_x64(True):
+        case = Case.from_dict(
+            {
+                "tank": {"length": 1.0, "depth": 0.2, "dp": 0.04},
+                "wavemaker": {**IRREGULAR, "ramp_periods": 0.5, "n_components": 8},
+                "gauges": {"x": [0.3]},
+                "run": {"t_end": 0.6, "output_dt": 0.02, "progress": False},
+                "solver": {"artificial_viscosity": 0.1, "dtype": "float64"},
+            }
+        )
+        rollout = sphjax.make_rollout(case)
+        params = rollout.params
+
+        def loss(amplitude):
+            obs, _ = rollout(dataclasses.replace(params, amplitude=amplitude))
+            return jax.numpy.sum(obs["eta"][:, 0] ** 2)
+
+        grad = np.asarray(jax.grad(loss)(params.amplitude))
+        i = int(np.argmax(np.abs(np.asarray(params.amplitude))))
+        step = 1e-4 * float(params.amplitude[i])
+        up = params.amplitude.at[i].add(step)
+        down = params.amplitude.at[i].add(-step)
+        fd = float((loss(up) - loss(down)) / (2 * step))
+        print(f"d loss / d a_{i}: reverse {grad[i]:.6e}, central difference {fd:.6e}")
+        assert grad[i] == pytest.approx(fd, rel=1e-4)
