@@ -162,6 +162,10 @@ def calibrate(
     gauge_index(case.gauges.x, gauge_x)
     if case.wavemaker.kind != "piston":
         raise ValueError(f"wavemaker.kind = {case.wavemaker.kind!r}: calibration needs 'piston'")
+    if case.wavemaker.waves != "regular":
+        raise ValueError(
+            f"wavemaker.waves = {case.wavemaker.waves!r}: calibration needs 'regular' waves"
+        )
     several = np.ndim(target_height) > 0
     targets = np.atleast_1d(np.asarray(target_height, float))
     if np.any(~np.isfinite(targets)) or np.any(targets <= 0):

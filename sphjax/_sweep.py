@@ -90,6 +90,11 @@ def _members(case: Case, period, stroke, height):
             f"case.wavemaker.kind = {wm.kind!r}: a sweep needs a piston wavemaker "
             "(wavemaker.kind = 'piston')"
         )
+    if wm.waves != "regular":
+        raise ValueError(
+            f"case.wavemaker.waves = {wm.waves!r}: a sweep of periods and strokes needs "
+            "regular waves (wavemaker.waves = 'regular')"
+        )
     if stroke is not None and height is not None:
         raise ValueError(
             f"stroke = {stroke!r}, height = {height!r}: give at most one of stroke, height"
