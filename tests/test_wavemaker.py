@@ -403,7 +403,7 @@ def test_flap_kinematics_are_a_rotation_about_the_hinge():
     """Positions turn rigidly about the hinge, the reference point moves dx horizontally, the
     displacement is to first order proportional to the height above the hinge, and the
     velocity is the time derivative of the positions."""
-    flap = Flap(hinge_z=-0.2, reference_z=0.0)
+    flap = Flap(depth=0.2, hinge_height=0.0)
     rest = jnp.asarray(np.stack([np.zeros(9), np.linspace(-0.2, 0.1, 9)], axis=1))
     dx = 0.03
     moved = np.asarray(flap.displace(rest, dx))
@@ -430,8 +430,8 @@ def test_flap_kinematics_are_a_rotation_about_the_hinge():
     _, dvel = jax.jvp(velocity_at, (t0,), (1.0,))
     acc = flap.acceleration(rest, 0.03 * np.sin(t0), 0.03 * np.cos(t0), -0.03 * np.sin(t0))
     np.testing.assert_allclose(acc, dvel, rtol=1e-10, atol=1e-15)
-    with pytest.raises(ValueError, match="must be above hinge_z"):
-        Flap(hinge_z=0.1, reference_z=0.0)
+    with pytest.raises(ValueError, match="hinge_height = 0.3: must be below the still-water"):
+        Flap(depth=0.2, hinge_height=0.3)
 
 
 def test_the_flume_model_moves_a_flap_paddle_about_its_hinge():
@@ -442,7 +442,7 @@ def test_the_flume_model_moves_a_flap_paddle_about_its_hinge():
     model = setup.model
     depth = setup.case.tank.depth
     x0 = float(np.min(setup.layout.position[setup.layout.kind == PADDLE, 0]))
-    flap = Flap(hinge_z=-depth, hinge_x=x0, law=model.paddle.law)
+    flap = Flap(depth=depth, hinge_x=x0, law=model.paddle.law)
     flapped = copy.copy(model)
     flapped.paddle = flap
     t = 1.3
