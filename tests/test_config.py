@@ -345,8 +345,8 @@ def test_wavemaker_order_must_be_an_integer():
 
 def test_unknown_wavemaker_kind():
     raises(
-        {**MINIMAL, "wavemaker": {"kind": "flap"}},
-        "wavemaker.kind = 'flap': must be one of 'piston', 'none'",
+        {**MINIMAL, "wavemaker": {"kind": "wedge"}},
+        "wavemaker.kind = 'wedge': must be one of 'piston', 'flap', 'none'",
     )
 
 

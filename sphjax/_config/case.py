@@ -92,6 +92,9 @@ class Case:
                     "half in the wall and reads as dry"
                 )
                 raise _fail(f"probes.points[{i}]", (x, z), rule)
+        if wavemaker.hinge_height is not None and not wavemaker.hinge_height < depth:
+            rule = f"must be >= 0 and < tank.depth = {depth:g} [m] (the hinge lies under water)"
+            raise _fail("wavemaker.hinge_height", wavemaker.hinge_height, rule)
         if wavemaker.paddle_height is not None and wavemaker.paddle_height <= depth:
             rule = f"must be > tank.depth = {depth:g} [m] (the paddle must pierce the surface)"
             raise _fail("wavemaker.paddle_height", wavemaker.paddle_height, rule)

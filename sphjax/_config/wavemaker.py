@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import ClassVar
+from collections.abc import Iterator, Mapping
+from typing import Any, ClassVar
 
-from sphjax._theory import GRAVITY, piston_stroke
+from sphjax._theory import GRAVITY
+from sphjax._wavemaker.paddle import PADDLES
 
 from ._fields import (
     _NON_NEGATIVE,
@@ -14,9 +16,37 @@ from ._fields import (
     _fail,
     _field,
     _interval,
-    _one_of,
+    _Registered,
     _Section,
 )
+
+
+class _Kinds(Mapping):
+    """The allowed ``wavemaker.kind`` values: the paddles of ``PADDLES`` (read when a value is
+    checked, so a paddle registered later is accepted), then "none" (a fixed wall)."""
+
+    def __getitem__(self, key: str) -> Any:
+        return None if key == "none" else PADDLES[key]
+
+    def __iter__(self) -> Iterator[str]:
+        yield from PADDLES
+        yield "none"
+
+    def __len__(self) -> int:
+        return len(PADDLES) + 1
+
+
+KINDS = _Kinds()
+
+
+def _paddle_keys() -> dict[str, tuple[str, ...]]:
+    """{[wavemaker] key: the kinds that read it} for the keys only some paddles read."""
+    out: dict[str, tuple[str, ...]] = {}
+    for name, cls in PADDLES.items():
+        for key in cls.CASE_KEYS:
+            out[key] = (*out.get(key, ()), name)
+    return out
+
 
 # Entries that ``Case.to_dict(resolved=True)`` derives from the wavemaker's keys.
 RESOLVED_WAVEMAKER_KEYS = ("resolved_stroke", "resolved_second_order_amplitude")
@@ -27,14 +57,23 @@ class Wavemaker(_Section):
     """Wavemaker at the left end of the tank (x = 0 at rest).
 
     Attributes:
-        kind: "piston" (regular waves, sinusoidal paddle motion) or "none" (fixed wall).
-        period: wave period T [s], > 0; required for "piston".
-        height: target wave height H [m], > 0; the stroke follows from linear (Biesel) theory.
-        stroke: full piston stroke S0 [m], > 0. For "piston" give exactly one of height/stroke.
+        kind: "piston" (a rigid plate moving horizontally), "flap" (a rigid plate turning
+            about a horizontal hinge ``hinge_height`` above the bed), each with a sinusoidal
+            motion (regular waves); or "none" (fixed wall). The names are those of
+            ``sphjax._wavemaker.PADDLES``, plus "none".
+        period: wave period T [s], > 0; required for a paddle.
+        height: target wave height H [m], > 0; the stroke follows from the paddle's linear
+            transfer function (Biesel 1951 for the piston; Dean & Dalrymple 1991 for the flap,
+            hinge at any height; ``sphjax._wavemaker.transfer``).
+        stroke: full stroke S0 [m], > 0: the piston's, or the flap's horizontal excursion at
+            the still-water level. For a paddle give exactly one of height/stroke.
+        hinge_height: the flap's hinge above the bed [m], >= 0 and < tank.depth (default 0,
+            on the bed); below it the paddle is a fixed wall. Only for kind "flap".
         phase: phase of the paddle motion [rad].
         ramp_periods: length of the start-up ramp of the motion [periods], >= 0.
         order: 1 (first-order motion, the thesis's) or 2 (Madsen's (1971) second-order
-            correction added, which cancels the free second harmonic; ``sphjax.PaddleLaw``).
+            correction added, which cancels the free second harmonic; ``sphjax.PaddleLaw``);
+            2 for a piston only.
         paddle_height: paddle top above the bed [m], > tank depth; None = depth + tank.wall_top.
         max_stroke: the largest full stroke [m] any run of this case may use (>= the case's
             stroke; None = the case's stroke). With min_period and max_period it states the
@@ -52,7 +91,7 @@ class Wavemaker(_Section):
     """
 
     SECTION: ClassVar[str] = "wavemaker"
-    kind: str = _field("str", "piston", _one_of("piston", "none"))
+    kind: str = _field("str", "piston", _Registered(KINDS))
     period: float | None = _field("float", None, _POSITIVE, "s")
     height: float | None = _field("float", None, _POSITIVE, "m")
     stroke: float | None = _field("float", None, _POSITIVE, "m")
@@ -63,10 +102,17 @@ class Wavemaker(_Section):
     max_stroke: float | None = _field("float", None, _POSITIVE, "m")
     min_period: float | None = _field("float", None, _POSITIVE, "s")
     max_period: float | None = _field("float", None, _POSITIVE, "s")
+    hinge_height: float | None = _field("float", None, _NON_NEGATIVE, "m")
 
     ENVELOPE_KEYS: ClassVar[tuple[str, ...]] = ("max_stroke", "min_period", "max_period")
 
     def _validate(self) -> None:
+        own = () if self.kind == "none" else PADDLES[self.kind].CASE_KEYS
+        for key, kinds in _paddle_keys().items():
+            if getattr(self, key) is not None and key not in own:
+                names = ", ".join(repr(k) for k in kinds)
+                rule = f"not allowed when wavemaker.kind = {self.kind!r} (only for kind {names})"
+                raise _fail(f"wavemaker.{key}", getattr(self, key), rule)
         if self.kind == "none":
             defaults = {f.name: f.default for f in dataclasses.fields(self)}
             keys = ("period", "height", "stroke", "phase", "ramp_periods", "order")
@@ -75,6 +121,14 @@ class Wavemaker(_Section):
                     rule = "not allowed when wavemaker.kind = 'none'"
                     raise _fail(f"wavemaker.{key}", getattr(self, key), rule)
             return
+        orders = PADDLES[self.kind].ORDERS
+        if self.order not in orders:
+            allowed = ", ".join(str(o) for o in orders)
+            rule = (
+                f"must be {allowed} when wavemaker.kind = {self.kind!r} (Madsen's "
+                "second-order correction is for pistons)"
+            )
+            raise _fail("wavemaker.order", self.order, rule)
         if self.period is None:
             rule = f"required (> 0 [s]) when wavemaker.kind = {self.kind!r}"
             raise _fail("wavemaker.period", None, rule)
@@ -102,11 +156,22 @@ class Wavemaker(_Section):
         lo = period if self.min_period is None else self.min_period
         return lo, period if self.max_period is None else self.max_period
 
+    def paddle(self, depth: float, law=None, top: float | None = None):
+        """The paddle object of this section (``PADDLES[kind].from_case``) in still-water
+        ``depth`` [m]: its motion ``law`` (``sphjax.PaddleLaw``, default first order) and top
+        ``top`` [m] above the bed; a piston (which stays at rest) for kind "none"."""
+        cls = PADDLES["piston" if self.kind == "none" else self.kind]
+        kwargs = {} if law is None else {"law": law}
+        return cls.from_case(self, depth, top=top, **kwargs)
+
     def resolved_stroke(self, depth: float, g: float = GRAVITY) -> float:
-        """Full stroke S0 [m] for still-water depth [m]: the given stroke, else the inverse Biesel
-        stroke for the target height and period (gravity g [m/s^2]); 0.0 for kind "none"."""
+        """Full stroke S0 [m] for still-water depth [m]: the given stroke, else the stroke the
+        paddle's transfer function needs for the target height and period (gravity g
+        [m/s^2]; ``stroke_for_height``: inverse Biesel for a piston, the flap's at the
+        still-water level); 0.0 for kind "none"."""
         if self.kind == "none":
             return 0.0
         if self.stroke is not None:
             return self.stroke
-        return float(piston_stroke(self.height, self.period, depth, g))
+        paddle = self.paddle(depth)
+        return float(paddle.stroke_for_height(self.height, self.period, depth, g))
