@@ -1,4 +1,5 @@
-"""Particle layout of the 2-D flume: fluid lattice, bed, beach, end wall and piston paddle.
+"""Particle layout of the 2-D flume: fluid lattice, bed, beach, end wall and paddle
+(a piston, or a flap turning about its hinge).
 
 Coordinates: x [m] from the paddle's rest position, z [m] up from the still-water level, bed at
 z = -depth. Walls are dynamic boundary particles (Crespo et al. 2007) in ``boundary_layers``
@@ -109,14 +110,18 @@ def build_layout(
     case,
     *,
     max_excursion: float,
+    base_height: float = 0.0,
     rho0: float,
     gravity: float,
     b: float,
     gamma: float,
     cutoff: float,
 ) -> Layout:
-    """Particles for ``case``; ``max_excursion`` [m] is the largest |x_p - x0| the paddle reaches.
+    """Particles for ``case``; ``max_excursion`` [m] is the largest |x_p - x0| any paddle
+    particle reaches (a flap's, at its top).
 
+    base_height: height above the bed [m] below which the paddle's column is a fixed wall
+    (kind WALL; a flap hinged above the bed), default 0: the whole column moves.
     b: Tait coefficient B [Pa]; cutoff: neighbour search radius [m] (sizes the margins).
     """
     tank = case.tank
@@ -167,6 +172,12 @@ def build_layout(
     paddle = _layers_along(
         (0.0, -depth + 0.5 * dp), (0.0, -depth + paddle_height), dp, layers, (1.0, 0.0)
     )
+    fixed = paddle[:, 1] < -depth + base_height - 1e-9
+    if fixed.any():  # the column under a flap's hinge: a wall at rest, facing +x
+        walls.append(paddle[fixed])
+        faces.append(((0.0, -depth), (1.0, 0.0)))
+        paddle = paddle[~fixed]
+        wall = np.concatenate(walls)
     faces.append(((0.0, -depth), (1.0, 0.0)))
     position = np.concatenate([fluid, wall, paddle])
     normal = np.concatenate(

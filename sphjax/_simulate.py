@@ -32,7 +32,7 @@ from ._precision import require_x64, x64_for, x64_scope
 from ._state import SPHState
 from ._timestep import Fixed, TimeStep, time_step_of
 from ._treatments import Health
-from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, Piston, WavemakerParams, regular_envelope
+from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, WavemakerParams, regular_envelope
 
 if TYPE_CHECKING:
     from ._config import Case
@@ -87,7 +87,8 @@ def resolve_dtype(name: str):
 
 
 def default_params(case, dtype=None) -> WavemakerParams:
-    """Wavemaker parameters of ``case`` (stroke resolved from the target height via Biesel)."""
+    """Wavemaker parameters of ``case`` (stroke resolved from the target height through the
+    paddle's transfer function: Biesel's for a piston, the flap's at the still-water level)."""
     wm = case.wavemaker
     stroke = wm.resolved_stroke(case.tank.depth, case.solver.gravity)
     period = wm.period if wm.period is not None else 1.0
@@ -99,6 +100,15 @@ def paddle_law(case) -> PaddleLaw:
     if case.wavemaker.order == 1:
         return FIRST_ORDER
     return PaddleLaw(order=case.wavemaker.order, depth=case.tank.depth, gravity=case.solver.gravity)
+
+
+def paddle_of(case):
+    """The paddle object of ``case`` (``sphjax._wavemaker.PADDLES[wavemaker.kind]``): its
+    kinematics, transfer function (``height_per_stroke(frequency [Hz], depth [m], g)``),
+    stroke for a height and ``bound`` on its envelope; a piston at rest for kind "none"."""
+    wm, depth = case.wavemaker, case.tank.depth
+    top = wm.paddle_height or depth + case.tank.wall_top  # as the layout builds it
+    return wm.paddle(depth, law=paddle_law(case), top=top)
 
 
 def case_envelope(
@@ -213,20 +223,25 @@ def _prepare(case: Case, envelope: Envelope | None, batch_axis: str | None, adjo
     rates_fn = rates_function(adjoint, const)
     params = default_params(case, dtype)
     law = paddle_law(case)
+    paddle = paddle_of(case)
     if envelope is None:
         # A case that states its envelope is sized from it exactly, as its sweeps are; one
         # that does not keeps the sizing its runs have always had, from its stroke and period
         # rounded to the run's dtype (the records pinned in tests/test_pinned_records.py).
         legacy = None if states_envelope(case) else dtype
         envelope = case_envelope(case, dtype=legacy)
-    dt_bound = stable_time_step(const, case.solver.cfl, max_speed=envelope.max_speed)
+    # The envelope is the signal's (the still-water level's); the paddle's particles reach
+    # farther and faster on a flap, up to its top (``bound``): those size the room and dt.
+    bound = paddle.bound(envelope)
+    dt_bound = stable_time_step(const, case.solver.cfl, max_speed=bound.max_speed)
     steps_per_output = max(1, math.ceil(case.run.output_dt / dt_bound - 1e-9))
     dt = case.run.output_dt / steps_per_output
     n_outputs = round(case.run.t_end / case.run.output_dt)
     skin = case.solver.neighbor_skin * const.h
     layout = build_layout(
         case,
-        max_excursion=envelope.max_excursion,
+        max_excursion=bound.max_excursion,
+        base_height=paddle.base_height,
         rho0=const.rho0,
         gravity=const.gravity,
         b=const.b,
@@ -251,7 +266,7 @@ def _prepare(case: Case, envelope: Envelope | None, batch_axis: str | None, adjo
         case.solver.max_escaped_fraction,
     )
     model = FlumeModel(
-        layout, const, search, Piston(law), health, dtype,
+        layout, const, search, paddle, health, dtype,
         rates_fn=rates_fn, execution=execution,
     )  # fmt: skip
     integrator = INTEGRATORS[case.solver.integrator].from_case(case.solver)
@@ -395,7 +410,8 @@ def simulate(
         A ``sphjax.RunResult``: ``times`` (n_outputs + 1,) [s], from t = 0 every
         ``run.output_dt``; ``records``, {name: (T, ...) array} of the observations
         (``eta`` [m] per gauge; ``u``, ``w`` [m/s] and ``p`` [Pa] per probe; the energies
-        [J/m]; ``paddle_x`` [m], ``paddle_force`` [N/m], ``paddle_power`` [W/m]);
+        [J/m]; ``paddle_x`` [m] (the displacement at the still-water level, for a flap too),
+        ``paddle_force`` [N/m], ``paddle_power`` [W/m]);
         ``facts`` (``RunFacts``: ``complete``, ``status``, ``status_reason``, ``dt``,
         timings, ...); ``snapshots`` (particle fields every ``run.snapshot_dt``, if set);
         ``state``, the final particle state. ``sphjax.to_dataset(result)`` gives the
