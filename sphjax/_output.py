@@ -25,7 +25,12 @@ VARIABLES = {
         "elastic (compression) energy of the fluid per metre width, relative to the initial "
         "state (Tait equation)",
     ),
-    "paddle_x": (("time",), "m", "paddle position relative to its rest position"),
+    "paddle_x": (
+        ("time",),
+        "m",
+        "paddle position relative to its rest position (a flap's: its horizontal displacement "
+        "at the still-water level)",
+    ),
     "paddle_force": (
         ("time",),
         "N m-1",
@@ -34,7 +39,8 @@ VARIABLES = {
     "paddle_power": (
         ("time",),
         "W m-1",
-        "rate of work of the paddle on the fluid per metre width (force times paddle velocity)",
+        "rate of work of the paddle on the fluid per metre width (force times paddle velocity; "
+        "for a flap, the horizontal force times its still-water-level velocity, not its power)",
     ),
 }
 

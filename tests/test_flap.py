@@ -1,7 +1,7 @@
 """The flap paddle: its transfer function, its case keys and a short SPH run.
 
-The transfer function H/S of a flap hinged at l above the bed (Dean & Dalrymple 1991, sec.
-6.2; Biesel 1951 for the piston) is checked against an independent quadrature of the
+The transfer function H/S of a flap hinged at l above the bed (Dean & Dalrymple 1991,
+ch. 6; Biesel 1951 for the piston) is checked against an independent quadrature of the
 wavemaker integral, its limits and the reference's check values; the SPH runs measure the
 height a flap makes in the regular-wave validation's quick flume (H/dp = 2).
 """
@@ -15,10 +15,12 @@ import numpy as np
 import pytest
 
 import sphjax
+from sphjax._analysis import first_harmonic, steady_window
 from sphjax._config import Case, CaseError
 from sphjax._geometry import PADDLE, WALL
-from sphjax._theory import biesel_flap, wavenumber
+from sphjax._theory import biesel_flap, group_speed, wavenumber
 from sphjax._wavemaker import PADDLES, Flap, Piston, flap_transfer, piston_transfer
+from sphjax.validation._waves import REGULAR, TOLERANCES
 
 G = 9.81
 
@@ -28,7 +30,7 @@ def quadrature_height_per_stroke(kd: float, depth: float, profile, kink: float =
 
     The paddle's horizontal velocity u(s) = sigma (S/2) f(s) (s: height above the bed) is
     projected on the progressive mode cosh(k s) of the eigenfunction expansion (Dean &
-    Dalrymple 1991, eq. 6.13-6.17): C0 = Int u cosh(ks) ds / Int cosh^2(ks) ds, and the
+    Dalrymple 1991, ch. 6): C0 = Int u cosh(ks) ds / Int cosh^2(ks) ds, and the
     progressive wave u = (H/2) sigma cosh(ks)/sinh(kd) gives H = 2 C0 sinh(kd) / sigma. Both
     integrals are taken numerically, split at ``kink`` (the hinge) where f has a corner.
     """
@@ -208,3 +210,69 @@ def test_the_allowed_kinds_come_from_the_registry():
     message = raises(flap_case(kind="wedge"), "wavemaker.kind = 'wedge'")
     assert "one of 'piston', 'flap', 'none'" in message
     assert set(PADDLES) == {"piston", "flap"}
+
+
+# ---------------------------------------------------------------- SPH runs
+
+# The regular-wave validation's quick case (T = 0.8 s, H = 0.04 m, d = 0.2 m, dp = 0.02 m:
+# H/dp = 2) and its height tolerance, 20 %: there the piston reads 0.882 and 0.861 of
+# Biesel's height at 1 and 1.5 L (experiments/validation/quick/report.md).
+QUICK = REGULAR["quick"][0]
+HEIGHT_TOLERANCE = TOLERANCES["quick"]["height"] / 100
+
+
+def short_flume(kind: str, hinge_fraction: float | None = None, ramp: float = 1.0) -> Case:
+    """The quick case's flume, made shorter for a test: one gauge at 1 L, a one-period ramp,
+    one steady period there, and a tank whose end-wall reflection returns to the gauge (at the
+    group speed) one period after the run's end."""
+    period, depth, dp = QUICK.period, QUICK.depth, QUICK.dp
+    wl = QUICK.wavelength
+    cg = float(group_speed(period, depth, G))
+    steady, margin = 1.0, 1.0
+    length = math.ceil((wl + 0.5 * cg * period * (ramp + 1 + steady + margin)) / dp) * dp
+    output_dt = period / 40
+    t_end = ramp * period + wl / cg + (1 + steady) * period
+    wm = {"kind": kind, "period": period, "height": QUICK.height, "ramp_periods": ramp}
+    if hinge_fraction is not None:
+        wm["hinge_height"] = hinge_fraction * depth
+    return Case.from_dict(
+        {
+            "name": f"flap_test_{kind}_{hinge_fraction}",
+            "tank": {"length": length, "depth": depth, "dp": dp, "boundary_layers": 2},
+            "wavemaker": wm,
+            "gauges": {"x": [wl]},
+            "run": {
+                "t_end": math.ceil(t_end / output_dt) * output_dt,
+                "output_dt": output_dt,
+                "progress": False,
+            },
+            "solver": {"artificial_viscosity": QUICK.alpha},
+        }
+    )
+
+
+def measured_height(case: Case) -> tuple[float, object]:
+    """First-harmonic height [m] at the gauge in its steady window, and the Dataset."""
+    ds = sphjax.run(case)
+    t = ds.time.values
+    t0, t1 = steady_window(case.to_dict(), float(ds.gauge_x.values[0]), float(t[-1]))
+    sel = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    assert t1 - t0 >= case.wavemaker.period - 1e-6  # a whole steady period
+    amp, _, _ = first_harmonic(t[sel], ds.eta.values[sel, 0], case.wavemaker.period)
+    return 2 * amp, ds
+
+
+@pytest.mark.parametrize("hinge_fraction", [0.3, pytest.param(0.0, marks=pytest.mark.slow)])
+def test_a_flap_makes_the_target_height_in_the_quick_flume(hinge_fraction):
+    """The flap's stroke from its transfer function makes the target height one wavelength
+    from the paddle, within the quick validation's height tolerance (20 % at H/dp = 2, which
+    the piston meets with -11.8 % there). The Dataset's paddle_x is the still-water level's
+    displacement: amplitude S/2 of the resolved stroke once the ramp is over."""
+    case = short_flume("flap", hinge_fraction)
+    height, ds = measured_height(case)
+    assert abs(height / QUICK.height - 1) <= HEIGHT_TOLERANCE, height
+    # Numerical damping at H/dp = 2 takes height: the run must not read above the target.
+    assert height < QUICK.height
+    stroke = case.to_dict()["wavemaker"]["resolved_stroke"]
+    late = ds.time.values >= case.wavemaker.ramp_periods * case.wavemaker.period
+    assert float(np.max(np.abs(ds.paddle_x.values[late]))) == pytest.approx(stroke / 2, rel=1e-3)

@@ -1,6 +1,6 @@
 """Transfer functions of paddles: far-field wave height H over the full stroke S [-].
 
-Linear wavemaker theory (Biesel 1951; Dean & Dalrymple 1991, sec. 6.2): a paddle whose
+Linear wavemaker theory (Biesel 1951; Dean & Dalrymple 1991, ch. 6): a paddle whose
 horizontal displacement amplitude is (S/2) f(s) over the depth (s = z + d, the height above
 the bed) makes a progressive wave of height
 
