@@ -266,8 +266,11 @@ def measured_height(case: Case) -> tuple[float, object]:
 def test_a_flap_makes_the_target_height_in_the_quick_flume(hinge_fraction):
     """The flap's stroke from its transfer function makes the target height one wavelength
     from the paddle, within the quick validation's height tolerance (20 % at H/dp = 2, which
-    the piston meets with -11.8 % there). The Dataset's paddle_x is the still-water level's
-    displacement: amplitude S/2 of the resolved stroke once the ramp is over."""
+    the piston meets with -11.8 % there). Measured in this short flume (2 cores, ~60 s a
+    run): flap at 0.3 d 0.909, flap on the bed 0.921, piston 0.884 of the target; in the
+    validation's longer flume (two steady periods, two-period ramp) 0.877, 0.887 and 0.873.
+    The Dataset's paddle_x is the still-water level's displacement: amplitude S/2 of the
+    resolved stroke once the ramp is over."""
     case = short_flume("flap", hinge_fraction)
     height, ds = measured_height(case)
     assert abs(height / QUICK.height - 1) <= HEIGHT_TOLERANCE, height

@@ -39,8 +39,9 @@ class Case:
             without a wavemaker gets kind "none".
 
     Cross-section rules: gauges lie in [0, tank.length]; probes have x in [0, tank.length] and z
-    in [-tank.depth, tank.wall_top]; a given wavemaker.paddle_height exceeds tank.depth; the
-    paddle excursion S0 / 2 (plus |e2| with wavemaker.order = 2) is below tank.length.
+    in [-tank.depth, tank.wall_top]; a flap's wavemaker.hinge_height is below tank.depth; a
+    given wavemaker.paddle_height exceeds tank.depth; the paddle excursion S0 / 2 (plus |e2|
+    with wavemaker.order = 2) is below tank.length.
     """
 
     name: str = "case"
