@@ -39,9 +39,10 @@ class Case:
             without a wavemaker gets kind "none".
 
     Cross-section rules: gauges lie in [0, tank.length]; probes have x in [0, tank.length] and z
-    in [-tank.depth, tank.wall_top]; a given wavemaker.paddle_height exceeds tank.depth; the
-    paddle excursion S0 / 2 (plus |e2| with wavemaker.order = 2) is below tank.length; each
-    wave type's own rules (``sphjax._wavemaker.waves``: ``WAVES[wavemaker.waves].validate``).
+    in [-tank.depth, tank.wall_top]; a flap's wavemaker.hinge_height is below tank.depth; a
+    given wavemaker.paddle_height exceeds tank.depth; the paddle excursion S0 / 2 (plus |e2|
+    with wavemaker.order = 2) is below tank.length; each wave type's own rules
+    (``sphjax._wavemaker.waves``: ``WAVES[wavemaker.waves].validate``).
     """
 
     name: str = "case"
@@ -93,6 +94,9 @@ class Case:
                     "half in the wall and reads as dry"
                 )
                 raise _fail(f"probes.points[{i}]", (x, z), rule)
+        if wavemaker.hinge_height is not None and not wavemaker.hinge_height < depth:
+            rule = f"must be >= 0 and < tank.depth = {depth:g} [m] (the hinge lies under water)"
+            raise _fail("wavemaker.hinge_height", wavemaker.hinge_height, rule)
         if wavemaker.paddle_height is not None and wavemaker.paddle_height <= depth:
             rule = f"must be > tank.depth = {depth:g} [m] (the paddle must pierce the surface)"
             raise _fail("wavemaker.paddle_height", wavemaker.paddle_height, rule)

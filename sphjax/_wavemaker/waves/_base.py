@@ -26,7 +26,6 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..._theory import wavenumber
-from ..components import piston_transfer
 from ..envelope import Envelope
 
 
@@ -38,11 +37,13 @@ def fail(key: str, value: Any, rule: str):
 
 
 def _transfer(case):
-    """The paddle's transfer function H/S [-] as a callable of the frequency f [Hz].
-
-    The piston's (Biesel 1951) for now: the paddle's own ``height_per_stroke(f, depth, g)``
-    (``Piston`` and ``Flap``, added with the flap) replaces it."""
-    return piston_transfer(case.tank.depth, case.solver.gravity)
+    """The paddle's transfer function H/S [-] as a callable of the frequency f [Hz]: the
+    case's paddle's ``height_per_stroke(f, depth, g)`` (Biesel's piston, or the flap's with its
+    hinge height, ``sphjax._wavemaker.transfer``)."""
+    wm, depth, g = case.wavemaker, case.tank.depth, case.solver.gravity
+    top = wm.paddle_height or depth + case.tank.wall_top  # as the layout builds it
+    paddle = wm.paddle(depth, top=top)
+    return lambda f: paddle.height_per_stroke(f, depth, g)
 
 
 class WaveType:
