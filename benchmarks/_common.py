@@ -31,7 +31,32 @@ def environment(device: bool = True) -> dict:
         "python": platform.python_version(),
         "cpu_count": os.cpu_count(),
         "load_average": os.getloadavg(),
+        "commit": source_commit(),
     }
+
+
+def source_commit() -> str | None:
+    """The git commit of the ``sphjax`` being measured (``+dirty`` with uncommitted changes),
+    or None outside a git checkout."""
+    import subprocess
+
+    import sphjax
+
+    where = Path(sphjax.__file__).resolve().parent
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(where), "rev-parse", "HEAD"], capture_output=True, text=True
+        )
+        if head.returncode != 0:
+            return None
+        dirty = subprocess.run(
+            ["git", "-C", str(where), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
+        return head.stdout.strip() + ("+dirty" if dirty else "")
+    except OSError:
+        return None
 
 
 def write_json(path, data: dict) -> None:
