@@ -73,7 +73,8 @@ class FlumeModel:
         self.density0 = jnp.asarray(layout.density, dtype)
         # The hydrostatic density profile z -> rho [kg/m^3] of the density diffusion's
         # correction (not to be confused with an integrator's half-step density).
-        self.hydrostatic_density = make_hydrostatic_density(const) if const.delta > 0 else None
+        uses = const.delta > 0 and const.diffusion.uses_hydrostatic
+        self.hydrostatic_density = make_hydrostatic_density(const) if uses else None
         self.boundary_data = self.boundary.setup(layout, const, dtype)
         if treatments is None:
             treatments = default_treatments(self)

@@ -6,6 +6,7 @@ import dataclasses
 from typing import ClassVar
 
 from sphjax._boundary import BOUNDARY_SCHEMES
+from sphjax._diffusion import DENSITY_DIFFUSION
 from sphjax._integrator import INTEGRATORS
 from sphjax._kernel import KERNELS
 from sphjax._theory import GRAVITY
@@ -50,6 +51,10 @@ class Solver(_Section):
         artificial_viscosity: Monaghan alpha [-], >= 0.
         laminar_viscosity: kinematic viscosity [m^2/s], >= 0.
         density_diffusion: delta-SPH coefficient delta [-], in [0, 1]; 0 = off.
+        density_diffusion_form: what the diffusion acts on, a name in
+            ``sphjax._diffusion.DENSITY_DIFFUSION``: "fourtakas" (the default: the density
+            difference less its hydrostatic part, Fourtakas et al. 2019) or "molteni" (the
+            plain difference, Molteni & Colagrossi 2009).
         shepard_every: apply the Shepard density filter every n steps [-], >= 0; 0 = off.
         xsph: XSPH epsilon [-], in [0, 1]; 0 = off.
         shifting: particle-shifting coefficient A [-], in [0, 10]; 0 = off. Fluid particles
@@ -95,6 +100,7 @@ class Solver(_Section):
     artificial_viscosity: float = _field("float", 0.01, _NON_NEGATIVE)
     laminar_viscosity: float = _field("float", 0.0, _NON_NEGATIVE, "m^2/s")
     density_diffusion: float = _field("float", 0.1, _FRACTION)
+    density_diffusion_form: str = _field("str", "fourtakas", _Registered(DENSITY_DIFFUSION))
     shepard_every: int = _field("int", 0, _interval(0))
     xsph: float = _field("float", 0.0, _FRACTION)
     shifting: float = _field("float", 0.0, _interval(0.0, 10.0))

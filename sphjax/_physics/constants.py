@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 from .._boundary import BOUNDARY_SCHEMES, DYNAMIC, BoundaryScheme
+from .._diffusion import DENSITY_DIFFUSION, FOURTAKAS, DensityDiffusion
 from .._kernel import Kernel
 
 
@@ -18,7 +19,8 @@ class SPHConstants:
     viscosity [-]; nu: laminar viscosity [m^2/s]; delta: density diffusion [-]; xsph: XSPH
     epsilon [-]; shifting: particle-shifting coefficient A [-] (0 = off); shepard_every:
     Shepard filter interval [steps] (0 = off); boundary: the wall boundary
-    scheme, a ``sphjax._boundary.BoundaryScheme`` (frozen, hashable; default dynamic). How
+    scheme, a ``sphjax._boundary.BoundaryScheme`` (frozen, hashable; default dynamic);
+    diffusion: the density-diffusion form, a ``sphjax._diffusion.DensityDiffusion``. How
     the pair sums run (blocks, devices) is not physics: see
     ``sphjax._physics.execution.Execution``.
     """
@@ -36,6 +38,7 @@ class SPHConstants:
     shepard_every: int
     shifting: float = 0.0
     boundary: BoundaryScheme = DYNAMIC
+    diffusion: DensityDiffusion = FOURTAKAS
 
     @property
     def b(self) -> float:
@@ -69,6 +72,7 @@ def constants_from_case(case) -> SPHConstants:
         shepard_every=s.shepard_every,
         shifting=s.shifting,
         boundary=BOUNDARY_SCHEMES[s.boundary].from_case(s),
+        diffusion=DENSITY_DIFFUSION[s.density_diffusion_form],
     )
 
 

@@ -102,12 +102,11 @@ def continuity(p: PairData, const: SPHConstants):
 
 def density_diffusion(p: PairData, const: SPHConstants):
     """Density diffusion between fluid particles, per unit delta h c0 [kg/m^3/s / (m^2/s)]:
-    psi_ab m_b / rho_b with the Laplacian form psi_ab = 2 (rho_b - rho_a) (r_ba . grad_a W) /
-    (r^2 + eta^2), positive when rho_b > rho_a; the hydrostatic part of the density
-    difference is removed (Fourtakas et al. 2019) so that it does not drive the rest state."""
-    drho = p.b.rho - p.a.rho
-    if p.a.rho_h is not None:
-        drho = drho - (p.b.rho_h - p.a.rho_h)
+    psi_ab m_b / rho_b with the Laplacian form psi_ab = 2 D_ab (r_ba . grad_a W) /
+    (r^2 + eta^2), positive when D_ab > 0; the density difference D_ab is the form's
+    (``const.diffusion``, ``sphjax._diffusion``: by default Fourtakas et al. 2019, the
+    difference less its hydrostatic part, so that it does not drive the rest state)."""
+    drho = const.diffusion.density_difference(p)
     psi = jnp.where(p.fluid_pair, 2.0 * drho * (-p.rdotgrad) / (p.r2 + const.eta2), 0.0)
     return psi * p.b.m / p.b.rho
 
