@@ -29,7 +29,7 @@ from ._simulate import _chunk_size, case_envelope, make_chunk, prepare
 from ._timestep import require_fixed
 from ._wavemaker import WavemakerParams
 
-__all__ = ["batch_program", "run_batch"]
+__all__ = ["batch_program", "member_params", "run_batch"]
 
 
 def _batch_params(case: Case, periods, strokes, dtype) -> WavemakerParams:
@@ -41,6 +41,30 @@ def _batch_params(case: Case, periods, strokes, dtype) -> WavemakerParams:
         phase=jnp.full((n,), wm.phase, dtype),
         ramp_periods=jnp.full((n,), wm.ramp_periods, dtype),
     )
+
+
+def member_params(case: Case, overrides, dtype):
+    """The batched dynamic wavemaker parameters of the members ``case.with_overrides(o)``
+    for ``o`` in ``overrides`` (each member's own PyTree, ``default_params``, stacked on a
+    leading axis). Every member's PyTree must have the case's structure and leaf shapes (one
+    compiled program); a member that does not is a ValueError naming it."""
+    from ._simulate import default_params
+
+    own = default_params(case, dtype)
+    structure = jax.tree.structure(own)
+    shapes = [jnp.shape(leaf) for leaf in jax.tree.leaves(own)]
+    trees = []
+    for o in overrides:
+        tree = default_params(case.with_overrides(o), dtype)
+        leaves = jax.tree.leaves(tree)
+        if jax.tree.structure(tree) != structure or [jnp.shape(x) for x in leaves] != shapes:
+            raise ValueError(
+                f"member {o!r}: its paddle signal has another shape than the case's "
+                f"({[jnp.shape(x) for x in leaves]} against {shapes}); members of one sweep "
+                "share one compiled program"
+            )
+        trees.append(tree)
+    return jax.tree.map(lambda *xs: jnp.stack(xs), *trees)
 
 
 def _force_rebuild(search):
@@ -99,8 +123,11 @@ def run_batch(
     labels=None,
     progress: bool = False,
     devices=None,
+    overrides=None,
 ) -> dict:
-    """Run the members (periods[b], strokes[b]) as one vmapped program on the local devices.
+    """Run the members (periods[b], strokes[b]) as one vmapped program on the local devices;
+    or, with ``overrides`` (a list of ``{case key: value}``; periods and strokes None), the
+    members ``case.with_overrides(overrides[b])`` (``member_params``).
 
     Returns {"times", "records" {name: (B, T, ...)}, "facts"}; a blow-up ends the run early
     (records up to the failure, ``facts['status'] = 'failed'`` and the reason).
@@ -115,15 +142,19 @@ def run_batch(
     prog = batch_program(case)
     setup = prog.setup
     dtype, search = setup.dtype, setup.search
-    n_members = len(periods)
+    n_members = len(periods) if overrides is None else len(overrides)
     n_batch = math.ceil(n_members / n_dev) * n_dev
     pad = n_batch - n_members
-    params = _batch_params(
-        case, list(periods) + [periods[-1]] * pad, list(strokes) + [strokes[-1]] * pad, dtype
-    )
-    labels = labels or [
-        f"period = {p:g} s, stroke = {s:g} m" for p, s in zip(periods, strokes, strict=True)
-    ]
+    if overrides is not None:
+        params = member_params(case, list(overrides) + [overrides[-1]] * pad, dtype)
+        labels = labels or [", ".join(f"{k} = {v!r}" for k, v in o.items()) for o in overrides]
+    else:
+        params = _batch_params(
+            case, list(periods) + [periods[-1]] * pad, list(strokes) + [strokes[-1]] * pad, dtype
+        )
+        labels = labels or [
+            f"period = {p:g} s, stroke = {s:g} m" for p, s in zip(periods, strokes, strict=True)
+        ]
 
     if n_dev > 1:
         mesh = jax.sharding.Mesh(np.asarray(devices), ("batch",))

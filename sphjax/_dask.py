@@ -19,10 +19,10 @@ __all__ = ["run_dask"]
 DASK_HINT = "pip install sphjax[dask]"
 
 
-def _member_task(case_json: str, periods, strokes, labels) -> dict:
+def _member_task(case_json: str, periods, strokes, labels, overrides=None) -> dict:
     """A Dask task: the local vmapped sweep of some members (NumPy results)."""
     case = Case.from_dict(json.loads(case_json))
-    return run_batch(case, periods, strokes, labels=labels, progress=False)
+    return run_batch(case, periods, strokes, labels=labels, progress=False, overrides=overrides)
 
 
 def run_dask(
@@ -34,7 +34,10 @@ def run_dask(
     client,
     per_task,
     progress,
+    overrides=None,
 ):
+    """Run the members (``periods``/``strokes``, or ``overrides``: see ``run_batch``) in
+    tasks of ``per_task`` members on the ``client``'s workers and join the parts."""
     try:
         import distributed
     except ImportError as error:
@@ -49,7 +52,7 @@ def run_dask(
                 "client = None: scheduler = 'dask' needs a dask.distributed.Client "
                 "(pass client=..., or create one first)"
             ) from None
-    n_members = len(periods)
+    n_members = len(periods) if overrides is None else len(overrides)
     n_workers = max(1, len(client.nthreads()))
     if per_task is None:
         per_task = math.ceil(n_members / n_workers)
@@ -62,14 +65,15 @@ def run_dask(
             client.submit(
                 _member_task,
                 case_json,
-                list(periods[sl]),
-                list(strokes[sl]),
+                None if periods is None else list(periods[sl]),
+                None if strokes is None else list(strokes[sl]),
                 list(labels[sl]),
+                None if overrides is None else list(overrides[sl]),
                 pure=False,
             )
         )
     bar = progress_bar(n_members, progress, "sweep members", "{n}/{total} members")
-    sizes = {f.key: len(periods[a : a + per_task]) for f, a in zip(futures, starts, strict=True)}
+    sizes = {f.key: len(labels[a : a + per_task]) for f, a in zip(futures, starts, strict=True)}
     try:
         for future in distributed.as_completed(futures):
             if future.status == "error":

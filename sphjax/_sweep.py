@@ -39,6 +39,7 @@ from ._config import RESOLVED_WAVEMAKER_KEYS, Case, CaseError, load_case
 from ._dask import run_dask
 from ._output import VARIABLES, record_coords
 from ._simulate import SimulationError, case_envelope
+from ._sweep_keys import REGULAR_KEYS, key_dataset, key_members
 from ._theory import piston_stroke
 from ._wavemaker import EXCURSION_TERMS, paddle_excursion
 
@@ -243,11 +244,50 @@ def _dataset(case, periods, name, values, grid, run) -> xr.Dataset:
     return xr.Dataset(data_vars, coords, attrs)
 
 
+def _finish(ds, facts):
+    """Raise for a failed sweep (with its Dataset), warn for an interrupted one."""
+    if facts.status == "failed":
+        raise SimulationError(facts.status_reason, ds)
+    if facts.status == "interrupted":
+        warnings.warn(
+            f"sweep interrupted at t = {float(ds.time[-1]):.3f} s: returning the records so far",
+            stacklevel=3,
+        )
+    return ds
+
+
+def _key_sweep(case, parameters, progress, scheduler, client, members_per_task, devices):
+    keys, values, members = key_members(case, parameters)
+    progress = case.run.progress if progress is None else progress
+    wall0 = time.perf_counter()
+    labels = [", ".join(f"{k} = {v!r}" for k, v in m.items() if k in keys) for m in members]
+    if scheduler == "dask":
+        run = run_dask(
+            case,
+            None,
+            None,
+            labels=labels,
+            client=client,
+            per_task=members_per_task,
+            progress=progress,
+            overrides=members,
+        )
+    else:
+        run = run_batch(
+            case, None, None, labels=labels, progress=progress, devices=devices, overrides=members
+        )
+    run["facts"] = dataclasses.replace(
+        run["facts"], wall_time_s=time.perf_counter() - wall0, scheduler=scheduler or "local"
+    )
+    return _finish(key_dataset(case, keys, values, run), run["facts"])
+
+
 # --------------------------------------------------------------------------- the API
 
 
 def sweep(
     case: Case | str | os.PathLike,
+    parameters=None,
     *,
     period=None,
     stroke=None,
@@ -260,6 +300,12 @@ def sweep(
 ) -> xr.Dataset:
     """Run a grid of wavemaker settings of ``case`` as one vmapped program.
 
+    parameters: a mapping of dynamic wavemaker keys to lists of values, e.g.
+    ``{"wavemaker.hs": [0.02, 0.03], "wavemaker.tp": [1.0, 1.2]}``: the grid of every
+    combination, for any wave type (``sphjax._sweep_keys``; for regular waves only
+    ``wavemaker.period`` with ``wavemaker.stroke`` or ``wavemaker.height``, the form below).
+    The Dataset then has one dimension per key, named by the key without ``wavemaker.``.
+    Otherwise:
     period: periods [s] (default: the case's); stroke: full strokes [m], or height: target
     wave heights [m] (converted per period with the inverse Biesel transfer function
     ``piston_stroke``); give at most one of stroke/height (default: the case's stroke). A
@@ -306,6 +352,21 @@ def sweep(
                 "devices given with scheduler = 'dask': each Dask task uses its worker's "
                 "local devices; leave devices = None"
             )
+    if parameters is not None:
+        if any(v is not None for v in (period, stroke, height)):
+            raise ValueError(
+                "parameters given with period/stroke/height: give the grid one way only"
+            )
+        if case.wavemaker.waves != "regular":
+            options = (progress, scheduler, client, members_per_task, devices)
+            return _key_sweep(case, parameters, *options)
+        bad = [k for k in parameters if k not in REGULAR_KEYS]
+        if bad:
+            raise ValueError(
+                f"{bad[0]!r}: a sweep of regular waves varies {', '.join(REGULAR_KEYS)}"
+            )
+        axes = {k.removeprefix("wavemaker."): v for k, v in parameters.items()}
+        period, stroke, height = (axes.get(k) for k in ("period", "stroke", "height"))
     periods, name, values, grid = _members(case, period, stroke, height)
     flat_p = [p for p in periods for _ in values]
     flat_s = [float(s) for s in grid.ravel()]
@@ -339,13 +400,4 @@ def sweep(
     run["facts"] = dataclasses.replace(
         run["facts"], wall_time_s=time.perf_counter() - wall0, scheduler=scheduler or "local"
     )
-    ds = _dataset(case, periods, name, values, grid, run)
-    facts = run["facts"]
-    if facts.status == "failed":
-        raise SimulationError(facts.status_reason, ds)
-    if facts.status == "interrupted":
-        warnings.warn(
-            f"sweep interrupted at t = {float(ds.time[-1]):.3f} s: returning the records so far",
-            stacklevel=2,
-        )
-    return ds
+    return _finish(_dataset(case, periods, name, values, grid, run), run["facts"])

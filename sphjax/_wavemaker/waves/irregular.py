@@ -17,15 +17,10 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
 from ..envelope import Envelope
 from ..spectra import default_band, irregular_components
-from ._base import WaveType, _transfer, fail, register_wave, run_signal
-
-# The envelope's margin over the largest |x| and |v| sampled over the run (64 points per
-# shortest period undersample a peak by at most 1 - cos(pi / 64) = 0.12 %).
-MARGIN = 1.02
+from ._base import WaveType, _transfer, fail, register_wave
 
 
 class Spectral(WaveType):
@@ -64,13 +59,11 @@ class Spectral(WaveType):
     params = signal
 
     def envelope(self, case) -> Envelope:
+        """Bounds that hold for any phases (``Harmonics``: sum_k |a_k| and sum_k |a_k omega_k|,
+        ``Envelope.of``), so that the tank sized for a sea also holds every sea of the same
+        amplitudes with other phases (a sweep over ``seed``), not only this record."""
         with jax.enable_x64(True):
-            signal = self.signal(case, jnp.float64)
-            shortest = float(np.asarray(signal.min_period()))
-            _, x, v = run_signal(signal, case.run.t_end, shortest)
-        return Envelope(
-            MARGIN * float(np.max(np.abs(x))), MARGIN * float(np.max(np.abs(v))), shortest
-        )
+            return Envelope.of(self.signal(case, jnp.float64))
 
     def longest_period(self, case) -> float:
         return float(case.wavemaker.tp)
@@ -112,4 +105,4 @@ class Irregular(Spectral):
 
 
 IRREGULAR = register_wave(Irregular())
-__all__ = ["IRREGULAR", "Irregular", "MARGIN", "Spectral"]
+__all__ = ["IRREGULAR", "Irregular", "Spectral"]
