@@ -234,6 +234,7 @@ def test_adami_boundary_gradient_matches_finite_differences():
     assert rev > 0.3  # a real response: the gauge height grows with the stroke
 
 
+@pytest.mark.slow
 def test_checkpointing_changes_neither_value_nor_gradient():
     """``make_rollout(checkpoint=False)`` keeps every residual instead of recomputing
     segments and steps in reverse mode: the records and the stroke derivative are the same
