@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -189,6 +190,15 @@ def _float_list(text: str) -> list[float]:
         ) from None
 
 
+def _key_values(text: str) -> tuple[str, list[float]]:
+    key, sep, values = text.partition("=")
+    if not sep or not key.strip():
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected KEY=V1,V2,..., e.g. wavemaker.hs=0.02,0.03"
+        )
+    return key.strip(), _float_list(values)
+
+
 def _configure_calibrate(parser: argparse.ArgumentParser) -> None:
     _add_case_arguments(parser)
     parser.add_argument(
@@ -283,6 +293,14 @@ def _configure_sweep(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--stroke", type=_float_list, metavar="S1,S2,...", help="strokes [m]")
     group.add_argument("--height", type=_float_list, metavar="H1,H2,...", help="heights [m]")
     parser.add_argument(
+        "--vary",
+        type=_key_values,
+        action="append",
+        metavar="KEY=V1,V2,...",
+        help="a dynamic wavemaker key and its values, e.g. wavemaker.hs=0.02,0.03 (repeat for "
+        "a grid; any wave type; instead of --period/--stroke/--height)",
+    )
+    parser.add_argument(
         "--out", required=True, type=Path, metavar="SWEEP.nc", help="NetCDF for the sweep"
     )
     parser.add_argument(
@@ -302,9 +320,19 @@ def _sweep(args: argparse.Namespace) -> int:
 
     case = _load(args)
     _check_output_path(args.out, "--out")
+    parameters = None
+    if args.vary:
+        parameters = dict(args.vary)
+        if len(parameters) < len(args.vary):
+            raise UsageError("--vary: each key may be given once")
     try:
         ds = sweep(
-            case, period=args.period, stroke=args.stroke, height=args.height, progress=args.progress
+            case,
+            parameters,
+            period=args.period,
+            stroke=args.stroke,
+            height=args.height,
+            progress=args.progress,
         )
     except ValueError as error:
         raise UsageError(str(error)) from None
@@ -316,7 +344,7 @@ def _sweep(args: argparse.Namespace) -> int:
         return EXIT_FAILED
     write_netcdf(ds, args.out)
     print(
-        f"{PROG}: sweep of {ds.sizes['period'] * ds.sizes[ds['eta'].dims[1]]} members, "
+        f"{PROG}: sweep of {math.prod(ds.sizes[d] for d in ds['eta'].dims[:-2])} members, "
         f"wall time {ds.attrs['wall_time_s']:.1f} s -> {args.out}"
     )
     return EXIT_OK

@@ -142,3 +142,20 @@ def test_cli_calibrate_and_sweep_on_a_tiny_flume(tmp_path, capsys):
     # so the recovered stroke agrees to the 2 % the issue asks for, not to round-off.
     assert hist.attrs["calibrated_stroke_m"] == pytest.approx(0.03, rel=0.02)
     assert hist.attrs["converged"] == 1
+
+
+def test_cli_sweep_over_case_keys(tmp_path):
+    """`sphjax sweep --vary KEY=V1,...` is the keys form of the sweep: for regular waves it
+    runs the same members as --period/--stroke (records equal), and a bad --vary or a key the
+    wave type cannot vary is a usage error (exit 2) before anything runs."""
+    case = "experiments/tiny_flume.toml"
+    by_keys, by_args = tmp_path / "keys.nc", tmp_path / "args.nc"
+    vary = ["--vary", "wavemaker.period=0.8", "--vary", "wavemaker.stroke=0.04"]
+    assert main(["sweep", case, *vary, "--no-progress", "--out", by_keys]) == 0
+    assert main(["sweep", case, "--period", "0.8", "--no-progress", "--out", by_args]) == 0
+    a = xr.open_dataset(by_keys, engine="h5netcdf")
+    b = xr.open_dataset(by_args, engine="h5netcdf")
+    np.testing.assert_array_equal(a.eta.values, b.eta.values)
+    for bad in (["--vary", "wavemaker.hs"], ["--vary", "wavemaker.hs=0.02"]):
+        assert main(["sweep", case, *bad, "--out", tmp_path / "bad.nc"]) == 2
+    assert not (tmp_path / "bad.nc").exists()
