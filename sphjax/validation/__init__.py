@@ -39,6 +39,7 @@ _REGISTRY = {
     "convergence": ("_waves", "validate_convergence"),
     "thesis_flume": ("_thesis", "validate"),
     "beach": ("_beach", "validate"),
+    "wave_generation": ("_generation", "validate"),
 }
 CASE_NAMES = tuple(_REGISTRY)
 
