@@ -136,10 +136,40 @@ def _checks_table(checks: list[Check]) -> str:
     return markdown_table(["check", "what", "measured", "tolerance", "result"], rows)
 
 
+def _commit() -> str | None:
+    """The git commit of the sphjax source the validation ran (with "-dirty" if the work tree
+    has uncommitted changes), or None outside a git checkout (an installed wheel)."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head + ("-dirty" if dirty else "") if head else None
+
+
 def _environment() -> dict:
     from .._output import _versions
 
-    return {**_versions(), "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    return {
+        **_versions(),
+        "commit": _commit(),
+        "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    }
 
 
 def summary_dict(reports: list[CaseReport], mode: str, command: str) -> dict:
@@ -172,7 +202,8 @@ def write_report(out: Path, reports: list[CaseReport], mode: str, command: str) 
         f"# sphjax validation report ({mode} mode)",
         "",
         f"Produced by `{command}` on {env['date_utc']} with sphjax {env['sphjax_version']}, "
-        f"jax {env['jax_version']} on {env['platform']} ({env['device']}).",
+        f"jax {env['jax_version']} on {env['platform']} ({env['device']}), commit "
+        f"{env.get('commit') or 'unknown (not a git checkout)'}.",
         "",
         "## Summary",
         "",
