@@ -5,7 +5,9 @@ tolerances are those of ``sphjax.validation`` for mode "quick" and are stated in
 hydrostatic bed pressure 1 %, profile 2 %, surface dp/2; dam-break front RMS 15 %; regular
 waves at H/dp = 2 height 15 %, wavelength 5 %, orbital velocities 20 %, decay over 3 L 25 %,
 energy 25 %; convergence: the error falls at each refinement; thesis flume and beaches run to
-the end without blow-up.
+the end without blow-up; wave generation (sphjax/validation/_generation.py): flap height 20 %,
+irregular paddle signal 2 % and one bin, SPH Hm0 15 % (target) and 25 % (linear theory),
+focus time 0.1 Tp, focused crest >= 0.6, solitary celerity 10 %, motion file 1e-6 m / 1e-5 m.
 """
 
 import json

@@ -608,6 +608,7 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         _, ds = _run(case, out, progress)
     wall += timer.seconds
     ms = measure_solitary(case, ds)
+    case_h = case.wavemaker.height
     hdp = case.wavemaker.height / s.sol_dp
     report.check(
         "solitary_celerity",
@@ -672,6 +673,21 @@ def validate(mode: str, out, progress: bool = False) -> CaseReport:
         "in the checks for the coarse quick flume; the crest ratio is bounded from below only, "
         "since artificial viscosity and coarse particles damp the short components that make "
         "the focused crest."
+    )
+    report.notes.append(
+        f"Solitary crest heights at the two gauges: "
+        f"{', '.join(f'{c / case_h:.2f}' for c in ms['crests'])} of H (damping at "
+        f"H/dp = {case_h / s.sol_dp:g}); the celerity check uses sqrt(g (d + H)) with the target "
+        "H, the figure Boussinesq's profile of the target H at each measured crest time. The "
+        "irregular spectrum's Welch bins are two segments of the steady window (half its "
+        "length), hence coarse in quick mode; the grey line is the periodogram of the paddle "
+        "signal's linear elevation over one whole repeat period, i.e. the target sea."
+        + (
+            " Quick mode takes about 3.4 minutes on 2 CPU cores (six runs, four of them about "
+            "50 s each)."
+            if mode == "quick"
+            else ""
+        )
     )
     report.facts = {**facts, "wall_time_s": wall}
     return report
