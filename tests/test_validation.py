@@ -155,16 +155,22 @@ def test_full_regular_wave_cases_meet_the_issue_conditions():
 # --------------------------------------------------------------------------- quick mode
 
 
+# The wave-generation case runs in tests/test_validation_generation.py: a file of its own
+# runs on another test worker, beside this one.
+HERE = [name for name in CASE_NAMES if name != "wave_generation"]
+
+
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("validate")
-    code = main(["validate", "--out", str(out), "--quick", "--no-progress"])
+    cases = [arg for name in HERE for arg in ("--case", name)]
+    code = main(["validate", "--out", str(out), "--quick", "--no-progress", *cases])
     return code, out, json.loads((out / "summary.json").read_text())
 
 
 def test_quick_runs_every_case_and_writes_the_report(quick):
     code, out, summary = quick
-    assert list(summary["cases"]) == list(CASE_NAMES)
+    assert list(summary["cases"]) == HERE
     assert summary["mode"] == "quick"
     report = (out / "report.md").read_text()
     for case in summary["cases"].values():
@@ -176,7 +182,7 @@ def test_quick_runs_every_case_and_writes_the_report(quick):
     assert code == (0 if summary["passed"] else 1)
 
 
-@pytest.mark.parametrize("case", CASE_NAMES)
+@pytest.mark.parametrize("case", HERE)
 def test_quick_case_passes(quick, case):
     _, _, summary = quick
     failed = {k: v for k, v in summary["cases"][case]["checks"].items() if not v["passed"]}
