@@ -42,7 +42,9 @@ class FlumeModel:
     the maps of that signal onto its particles (``sphjax._wavemaker.paddle``); health:
     ``sphjax._treatments.Health``; treatments: after-step
     treatments, each with ``apply(step, pos, vel, rho, active, nbrs)`` (default: escape
-    parking, then the Shepard filter if ``const.shepard_every`` > 0); dtype: the float type;
+    parking, then the Shepard filter if ``const.shepard_every`` > 0, then the ``zones``);
+    zones: the case's zones (``sphjax._zones``, e.g. a damping zone; default none); dtype:
+    the float type;
     rates_fn: ``compute_rates`` or a function with its signature and values
     (``sphjax._adjoint.pair_symmetric_rates``); execution: how the pair sums run
     (``sphjax._physics.execution.Execution``; default: that of JAX's default backend).
@@ -59,6 +61,7 @@ class FlumeModel:
         treatments=None,
         rates_fn=compute_rates,
         execution: Execution | None = None,
+        zones: tuple = (),
     ):
         self.execution = default_execution() if execution is None else execution
         self.layout, self.const, self.search, self.paddle = layout, const, search, paddle
@@ -75,6 +78,7 @@ class FlumeModel:
         # correction (not to be confused with an integrator's half-step density).
         self.hydrostatic_density = make_hydrostatic_density(const) if const.delta > 0 else None
         self.boundary_data = self.boundary.setup(layout, const, dtype)
+        self.zones = tuple(zones)
         if treatments is None:
             treatments = default_treatments(self)
         # Treatments that read the neighbour list run after it is updated to the positions

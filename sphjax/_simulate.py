@@ -33,6 +33,7 @@ from ._state import SPHState
 from ._timestep import Fixed, TimeStep, time_step_of
 from ._treatments import Health
 from ._wavemaker import FIRST_ORDER, Envelope, PaddleLaw, WavemakerParams, regular_envelope
+from ._zones import zones_of
 
 if TYPE_CHECKING:
     from ._config import Case
@@ -287,7 +288,7 @@ def _prepare(case: Case, envelope: Envelope | None, batch_axis: str | None, adjo
     )
     model = FlumeModel(
         layout, const, search, paddle, health, dtype,
-        rates_fn=rates_fn, execution=execution,
+        rates_fn=rates_fn, execution=execution, zones=zones_of(case, layout, dt, dtype),
     )  # fmt: skip
     integrator = INTEGRATORS[case.solver.integrator].from_case(case.solver)
     time_step = time_step_of(case.solver)

@@ -5,7 +5,8 @@ A treatment is an object with ``needs_neighbors`` (bool) and
 ``FlumeModel.finish`` at the end of every step, after the boundary kinematics are imposed
 and before the rates are cached. Those with ``needs_neighbors`` run after the neighbour list
 is updated and must not move particles (the list would no longer fit them); the others run
-before it and may. Future ones (damping zones, ...) plug in as more objects in the tuple.
+before it and may. The case's zones (``sphjax._zones``: the damping zone) come last, as
+more objects in the tuple.
 """
 
 from __future__ import annotations
@@ -66,10 +67,12 @@ class ShepardFilter:
 
 
 def default_treatments(model) -> tuple:
-    """Escape parking, then the Shepard filter when ``const.shepard_every`` > 0."""
+    """Escape parking, then the Shepard filter when ``const.shepard_every`` > 0, then the
+    model's zones (``model.zones``, ``sphjax._zones``; none without a zone section)."""
     treatments = [EscapeParking(model.layout, model.dtype)]
     if model.const.shepard_every > 0:
         treatments.append(ShepardFilter(model))
+    treatments.extend(getattr(model, "zones", ()))
     return tuple(treatments)
 
 

@@ -166,7 +166,7 @@ def test_unknown_section():
     raises(
         {**MINIMAL, "foo": {}},
         "unknown section [foo]; allowed sections: name, tank, wavemaker, gauges, probes, run, "
-        "solver",
+        "solver, damping",
     )
 
 

@@ -1,8 +1,9 @@
 """Case configuration: typed, validated, frozen dataclasses read from a TOML case file.
 
 A case file has a top-level ``name`` and the sections ``[tank]``, ``[wavemaker]``, ``[gauges]``,
-``[probes]``, ``[run]`` and ``[solver]``; only ``[tank]`` and ``[run]`` are required, and a
-missing ``[wavemaker]`` means ``kind = "none"`` (a still tank)::
+``[probes]``, ``[run]``, ``[solver]`` and ``[damping]``; only ``[tank]`` and ``[run]`` are
+required, a missing ``[wavemaker]`` means ``kind = "none"`` (a still tank) and a missing
+``[damping]`` no damping zone (the end wall reflects)::
 
     name = "flume"
     [tank]
@@ -26,6 +27,7 @@ Ints are accepted for floats, integral floats for ints, and bools only for bools
 
 from ._fields import CaseError
 from .case import Case, load_case, parse_set_arguments
+from .damping import Damping
 from .gauges import Gauges, Probes
 from .run import Run
 from .solver import Solver
@@ -36,6 +38,7 @@ __all__ = [
     "RESOLVED_WAVEMAKER_KEYS",
     "Case",
     "CaseError",
+    "Damping",
     "Gauges",
     "Probes",
     "Run",

@@ -22,6 +22,7 @@ from ._fields import (
     _fail,
     _Section,
 )
+from .damping import Damping
 from .gauges import Gauges, Probes
 from .run import Run
 from .solver import Solver
@@ -37,12 +38,16 @@ class Case:
         name: case name (non-empty string).
         tank, wavemaker, gauges, probes, run, solver: the sections; a case built in Python
             without a wavemaker gets kind "none".
+        damping: the ``[damping]`` section (a damping zone), or None (the default: the end
+            wall reflects). Optional sections that may be absent are in ``OPTIONAL``.
 
     Cross-section rules: gauges lie in [0, tank.length]; probes have x in [0, tank.length] and z
     in [-tank.depth, tank.wall_top]; a flap's wavemaker.hinge_height is below tank.depth; a
     given wavemaker.paddle_height exceeds tank.depth; the paddle excursion S0 / 2 (plus |e2|
     with wavemaker.order = 2) is below tank.length; each wave type's own rules
-    (``sphjax._wavemaker.waves``: ``WAVES[wavemaker.waves].validate``).
+    (``sphjax._wavemaker.waves``: ``WAVES[wavemaker.waves].validate``); a damping zone lies
+    in the tank (damping.end <= tank.length), is at least tank.dp long, starts at or beyond
+    the last gauge and needs solver.time_step = "fixed".
     """
 
     name: str = "case"
@@ -52,6 +57,7 @@ class Case:
     probes: Probes = Probes()
     run: Run
     solver: Solver = Solver()
+    damping: Damping | None = None
 
     SECTIONS: ClassVar[dict[str, type[_Section]]] = {
         "tank": Tank,
@@ -60,8 +66,11 @@ class Case:
         "probes": Probes,
         "run": Run,
         "solver": Solver,
+        "damping": Damping,
     }
     REQUIRED: ClassVar[tuple[str, ...]] = ("tank", "run")
+    # Sections that may be None (absent): left out of ``to_dict`` then.
+    OPTIONAL: ClassVar[tuple[str, ...]] = ("damping",)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -69,6 +78,8 @@ class Case:
                 f"name = {self.name!r} ({type(self.name).__name__}): expected a non-empty string"
             )
         for section, cls in self.SECTIONS.items():
+            if getattr(self, section) is None and section in self.OPTIONAL:
+                continue
             if not isinstance(getattr(self, section), cls):
                 raise _bad(section, getattr(self, section), f"a {cls.__name__}")
         tank, depth, wavemaker = self.tank, self.tank.depth, self.wavemaker
@@ -109,6 +120,41 @@ class Case:
             )
             raise _fail("tank.boundary_layers", tank.boundary_layers, rule)
         WAVES[wavemaker.waves].validate(wavemaker, self)
+        if self.damping is not None:
+            self._check_damping()
+
+    def _check_damping(self) -> None:
+        """The cross-section rules of the ``[damping]`` zone."""
+        zone, tank = self.damping, self.tank
+        end = zone.resolved_end(tank.length)
+        if zone.end is not None and zone.end > tank.length:
+            rule = f"must be <= tank.length = {tank.length:g} [m] (the zone lies in the tank)"
+            raise _fail("damping.end", zone.end, rule)
+        if zone.start >= tank.length:
+            rule = f"must be in (0, tank.length = {tank.length:g}) [m] (the zone lies in the tank)"
+            raise _fail("damping.start", zone.start, rule)
+        if zone.start >= end:
+            rule = (
+                f"must be < the zone's end = {end:g} [m] (damping.end, or tank.length "
+                f"= {tank.length:g} m when damping.end is not given)"
+            )
+            raise _fail("damping.start", zone.start, rule)
+        if end - zone.start < tank.dp:
+            rule = (
+                f"leaves a zone {end - zone.start:g} m long, shorter than one particle spacing "
+                f"(tank.dp = {tank.dp:g} m): must be <= {end - tank.dp:g} [m]"
+            )
+            raise _fail("damping.start", zone.start, rule)
+        if self.gauges.x and zone.start < max(self.gauges.x):
+            last = max(self.gauges.x)
+            rule = (
+                f"must be >= the last gauge, gauges.x = {last:g} [m]: a gauge in the zone "
+                "records damped waves (move the gauges in front of the zone)"
+            )
+            raise _fail("damping.start", zone.start, rule)
+        if self.solver.time_step != "fixed":
+            rule = "a damping zone needs solver.time_step = 'fixed' (its relaxation uses the step)"
+            raise _fail("solver.time_step", self.solver.time_step, rule)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str | None = None) -> Case:
@@ -137,8 +183,11 @@ class Case:
                 raise CaseError(
                     f"missing section [{key}]; required sections: {', '.join(cls.REQUIRED)}"
                 )
+        # An optional section given as None (``with_overrides({"damping": None})``) is absent.
         kwargs: dict[str, Any] = {
-            k: c._from_table(data[k]) for k, c in cls.SECTIONS.items() if k in data
+            k: c._from_table(data[k])
+            for k, c in cls.SECTIONS.items()
+            if k in data and not (data[k] is None and k in cls.OPTIONAL)
         }
         if "name" in data:
             kwargs["name"] = data["name"]
@@ -152,7 +201,7 @@ class Case:
         e2 [m]); use ``resolved=False`` for a mapping that :meth:`from_dict` accepts back.
         """
         out: dict[str, Any] = {"name": self.name}
-        out.update({k: getattr(self, k)._to_dict() for k in self.SECTIONS})
+        out.update({k: v._to_dict() for k in self.SECTIONS if (v := getattr(self, k)) is not None})
         if resolved and self.wavemaker.waves == "regular":
             wm, depth, g = self.wavemaker, self.tank.depth, self.solver.gravity
             stroke = wm.resolved_stroke(depth, g)
