@@ -30,6 +30,7 @@ from ._config import (
 )
 from ._kernel import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel, register_kernel
 from ._output import configuration, to_dataset, write_netcdf
+from ._reflection import reflection
 from ._rollout import NeighborOverflowError, Rollout, make_rollout
 from ._simulate import RunResult, Setup, SimulationError, case_envelope, prepare, simulate
 from ._spectral import spectral_parameters, spectrum, zero_crossing
@@ -100,6 +101,7 @@ __all__ = [
     "piston_height",
     "piston_stroke",
     "prepare",
+    "reflection",
     "register_kernel",
     "stokes_second_harmonic",
     "run",
