@@ -19,6 +19,7 @@ from ._calibrate import CalibrationResult, calibrate
 from ._config import (
     Case,
     CaseError,
+    Damping,
     Gauges,
     Probes,
     Run,
@@ -62,6 +63,7 @@ __all__ = [
     "WENDLAND",
     "Case",
     "CaseError",
+    "Damping",
     "Envelope",
     "Gauges",
     "Kernel",
