@@ -88,3 +88,97 @@ def test_profile_and_factor():
     slope = jax.grad(lambda x: zone.profile(x))
     assert float(slope(2.0)) == 0.0  # smooth at the zone's start
     assert float(slope(3.0)) == pytest.approx(0.5)
+
+
+# --------------------------------------------------------------------------- SPH runs
+
+
+def still_case(zone: bool):
+    data = {
+        "tank": {"length": 1.5, "depth": 0.2, "dp": 0.025},
+        "gauges": {"x": [0.5]},
+        "run": {"t_end": 1.0, "output_dt": 0.05, "progress": False},
+    }
+    if zone:
+        data["damping"] = {"start": 0.8}
+    return sphjax.Case.from_dict(data)
+
+
+def test_a_still_tank_with_a_zone_stays_still():
+    """No wavemaker: the zone only relaxes the small velocities of the initial settling, so the
+    surface stays within 1 mm of rest and the fluid has no more kinetic energy than without
+    the zone."""
+    still, zoned = sphjax.run(still_case(False)), sphjax.run(still_case(True))
+    assert zoned.attrs["complete"] == 1
+    assert float(np.abs(zoned.eta).max()) < 1e-3
+    assert float(np.abs(zoned.eta - still.eta).max()) < 1e-3
+    assert float(zoned.kinetic_energy.max()) <= 1.01 * float(still.kinetic_energy.max()) + 1e-9
+
+
+DEPTH, PERIOD, HEIGHT = 0.2, 1.0, 0.04
+WAVELENGTH = float(sphjax.wavelength(PERIOD, DEPTH))
+GAUGES = [1.0, round(1.0 + 0.1 * WAVELENGTH, 4), round(1.0 + 0.27 * WAVELENGTH, 4)]
+ZONE_START, ZONE_WAVELENGTHS = 1.5, 1.5
+
+
+def flume(zone: bool, t_end: float = 14.0):
+    data = {
+        "name": "damping_kr",
+        "tank": {
+            "length": round(ZONE_START + ZONE_WAVELENGTHS * WAVELENGTH, 4),
+            "depth": DEPTH,
+            "dp": 0.025,
+        },
+        "wavemaker": {"period": PERIOD, "height": HEIGHT, "ramp_periods": 2.0},
+        "gauges": {"x": GAUGES},
+        "run": {"t_end": t_end, "output_dt": 0.02, "progress": False},
+    }
+    if zone:
+        data["damping"] = {"start": ZONE_START}
+    return sphjax.Case.from_dict(data)
+
+
+@pytest.fixture(scope="module")
+def reflections():
+    return {zone: sphjax.reflection(sphjax.run(flume(zone)), GAUGES) for zone in (False, True)}
+
+
+KR_ZONE_MAX = 0.10
+
+
+def test_the_zone_absorbs_the_waves(reflections):
+    """Kr with the zone under KR_ZONE_MAX, without it (the end wall) above 0.7."""
+    wall, zone = reflections[False], reflections[True]
+    assert wall.attrs["valid"] == zone.attrs["valid"] == 1
+    assert float(wall.kr) > 0.7
+    assert float(zone.kr) < KR_ZONE_MAX
+    # The incident wave is the paddle's in both (within the wall's re-reflection).
+    assert float(zone.height_incident) == pytest.approx(HEIGHT, rel=0.25)
+
+
+def test_gradient_through_the_zone_matches_finite_differences():
+    """d(sum eta^2)/d(stroke) of a float64 rollout whose waves reach the zone: reverse mode
+    against central differences (eps = 3e-4 m)."""
+    with jax.enable_x64(True):
+        c = sphjax.Case.from_dict(
+            {
+                "tank": {"length": 1.5, "depth": 0.2, "dp": 0.025},
+                "wavemaker": {"period": 0.8, "stroke": 0.03, "ramp_periods": 1.0},
+                "gauges": {"x": [0.3, 0.6]},
+                "damping": {"start": 0.7},
+                "run": {"t_end": 1.2, "output_dt": 0.02, "progress": False},
+                "solver": {"dtype": "float64", "artificial_viscosity": 0.1},
+            }
+        )
+        rollout = sphjax.make_rollout(c)
+        assert len(rollout.setup.model.zones) == 1
+
+        def loss(stroke):
+            obs, _ = rollout(rollout.with_params(stroke=stroke))
+            return jnp.sum(obs["eta"] ** 2)
+
+        f = jax.jit(loss)
+        rev = float(jax.grad(f)(0.03))
+        eps = 3e-4
+        fd = (float(f(0.03 + eps)) - float(f(0.03 - eps))) / (2 * eps)
+    assert rev == pytest.approx(fd, rel=0.02)
