@@ -2,7 +2,7 @@
 small flume with and without a zone, for zone lengths and strengths.
 
     python benchmarks/damping_kr.py [--json OUT.json] [--lengths 1.0,1.5] [--strengths 10]
-                                    [--dp 0.025] [--t-end 14]
+                                    [--dp 0.025] [--t-end 15]
 
 The flume of tests/test_damping.py: depth 0.2 m, T = 1 s (L = 1.21 m), H = 0.04 m, gauges at
 1.0 m, + 0.1 L and + 0.27 L, the zone from 1.5 m over ``length`` wavelengths to the end wall;
@@ -63,7 +63,7 @@ def main(argv=None) -> int:
     ap.add_argument("--lengths", default="1.0,1.5", help="zone lengths [wavelengths]; none too")
     ap.add_argument("--strengths", default="10")
     ap.add_argument("--dp", type=float, default=0.025)
-    ap.add_argument("--t-end", type=float, default=14.0)
+    ap.add_argument("--t-end", type=float, default=15.0)
     args = ap.parse_args(argv)
     rows = []
     for item in args.lengths.split(","):

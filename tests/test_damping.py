@@ -104,7 +104,7 @@ def still_case(zone: bool):
     return sphjax.Case.from_dict(data)
 
 
-def test_a_still_tank_with_a_zone_stays_still():
+def test_a_still_tank_with_a_zone_stays_still():  # 55 s on 2 cores beside another run
     """No wavemaker: the zone only relaxes the small velocities of the initial settling, so the
     surface stays within 1 mm of rest and the fluid has no more kinetic energy than without
     the zone."""
@@ -121,7 +121,7 @@ GAUGES = [1.0, round(1.0 + 0.1 * WAVELENGTH, 4), round(1.0 + 0.27 * WAVELENGTH, 
 ZONE_START, ZONE_WAVELENGTHS = 1.5, 1.5
 
 
-def flume(zone: bool, t_end: float = 14.0):
+def flume(zone: bool, t_end: float = 15.0):
     data = {
         "name": "damping_kr",
         "tank": {
@@ -143,9 +143,15 @@ def reflections():
     return {zone: sphjax.reflection(sphjax.run(flume(zone)), GAUGES) for zone in (False, True)}
 
 
-KR_ZONE_MAX = 0.10
+# Measured (2 CPU cores, float32): Kr = 0.0145 with the zone (H_I = 0.0337 m, H_R = 0.0005 m),
+# 1.09 without it (the wall's standing wave, re-reflected by the paddle: H_I = 0.0193 m,
+# H_R = 0.0211 m), window 10.1-15 s; 148 s and 202 s of wall time. The issue's bound for
+# quick mode is 0.1; 0.05 keeps three times the measured value as margin for the scatter of
+# a coarse SPH run (dp = 0.025 m, H/dp = 1.6) and still fails a zone half as effective.
+KR_ZONE_MAX = 0.05
 
 
+@pytest.mark.slow
 def test_the_zone_absorbs_the_waves(reflections):
     """Kr with the zone under KR_ZONE_MAX, without it (the end wall) above 0.7."""
     wall, zone = reflections[False], reflections[True]
@@ -156,9 +162,11 @@ def test_the_zone_absorbs_the_waves(reflections):
     assert float(zone.height_incident) == pytest.approx(HEIGHT, rel=0.25)
 
 
+@pytest.mark.slow
 def test_gradient_through_the_zone_matches_finite_differences():
     """d(sum eta^2)/d(stroke) of a float64 rollout whose waves reach the zone: reverse mode
-    against central differences (eps = 3e-4 m)."""
+    against central differences (eps = 3e-4 m), within 2 % (passes; 172 s on 2 cores beside
+    another test, hence slow)."""
     with jax.enable_x64(True):
         c = sphjax.Case.from_dict(
             {

@@ -12,9 +12,9 @@ from ._fields import (
     _Section,
 )
 
-# The default relaxation rate [1/s]: DualSPHysics' default ``redumax`` (Altomare et al. 2017),
-# measured here to absorb T = 1 s waves in a zone one wavelength long to Kr < 0.1
-# (tests/test_damping.py, docs/physics.md#damping-zone).
+# The default relaxation rate [1/s]: DualSPHysics' default ``redumax`` (Altomare et al. 2017);
+# measured here, T = 1 s waves in 0.2 m of water and a zone 1.5 wavelengths long leave
+# Kr = 0.015 (tests/test_damping.py, docs/physics.md#damping-zone).
 DEFAULT_STRENGTH = 10.0
 
 
