@@ -4,7 +4,7 @@ tank, the reflection it leaves (``sphjax.reflection``) and gradients through it.
 The SPH flume of the reflection test (``benchmarks/damping_kr.py``): depth 0.2 m, dp = 0.025 m,
 T = 1 s (L = 1.21 m), H = 0.04 m, gauges at 1.0 m, + 0.1 L and + 0.27 L (Mansard & Funke), the
 zone from 1.5 m to the end wall 1.5 L beyond, default strength; against the same tank without
-the zone. Measured values are in the test's docstring.
+the zone. Measured values are in the comment above KR_ZONE_MAX.
 """
 
 import jax
