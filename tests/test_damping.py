@@ -145,7 +145,7 @@ def reflections():
 
 # Measured (2 CPU cores, float32): Kr = 0.0145 with the zone (H_I = 0.0337 m, H_R = 0.0005 m),
 # 1.09 without it (the wall's standing wave, re-reflected by the paddle: H_I = 0.0193 m,
-# H_R = 0.0211 m), window 10.1-15 s; 148 s and 202 s of wall time. The bound for
+# H_R = 0.0211 m), window 10.1-15 s; the test takes 245 s on 2 cores (slow). The bound for
 # quick mode is 0.1; 0.05 keeps three times the measured value as margin for the scatter of
 # a coarse SPH run (dp = 0.025 m, H/dp = 1.6) and still fails a zone half as effective.
 KR_ZONE_MAX = 0.05
