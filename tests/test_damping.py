@@ -147,7 +147,8 @@ def reflections():
 # 1.09 without it (the wall's standing wave, re-reflected by the paddle: H_I = 0.0193 m,
 # H_R = 0.0211 m), window 10.1-15 s; the test takes 245 s on 2 cores (slow). The bound for
 # quick mode is 0.1; 0.05 keeps three times the measured value as margin for the scatter of
-# a coarse SPH run (dp = 0.025 m, H/dp = 1.6) and still fails a zone half as effective.
+# a coarse SPH run (dp = 0.025 m, H/dp = 1.6), passes a 1 L zone (Kr = 0.029) and fails a
+# 0.5 L one (Kr = 0.146; benchmarks/results/damping_kr.json).
 KR_ZONE_MAX = 0.05
 
 
