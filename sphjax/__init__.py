@@ -19,6 +19,7 @@ from ._calibrate import CalibrationResult, calibrate
 from ._config import (
     Case,
     CaseError,
+    Damping,
     Gauges,
     Probes,
     Run,
@@ -30,6 +31,7 @@ from ._config import (
 )
 from ._kernel import CUBIC, KERNELS, WENDLAND, Kernel, get_kernel, register_kernel
 from ._output import configuration, to_dataset, write_netcdf
+from ._reflection import reflection
 from ._rollout import NeighborOverflowError, Rollout, make_rollout
 from ._simulate import RunResult, Setup, SimulationError, case_envelope, prepare, simulate
 from ._spectral import spectral_parameters, spectrum, zero_crossing
@@ -61,6 +63,7 @@ __all__ = [
     "WENDLAND",
     "Case",
     "CaseError",
+    "Damping",
     "Envelope",
     "Gauges",
     "Kernel",
@@ -100,6 +103,7 @@ __all__ = [
     "piston_height",
     "piston_stroke",
     "prepare",
+    "reflection",
     "register_kernel",
     "stokes_second_harmonic",
     "run",
