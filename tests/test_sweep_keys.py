@@ -1,9 +1,11 @@
 """Sweeps over dynamic wavemaker keys (``sweep(case, {"wavemaker.hs": [...], ...})``).
 
 A member of a key sweep is the run of its own case on the sweep case's set-up: its records
-equal ``simulate(prepare(member_case, envelope=case_envelope(case)))`` (float32, the same
-arithmetic batched: 1e-5 of the largest value). Members beyond the case's envelope, keys
-that are not dynamic and a mixed form are refused before anything runs.
+equal ``simulate(prepare(member_case, envelope=case_envelope(case)))`` (float32: the same
+arithmetic, but batched, which may order the sums differently: measured 6e-8 m, a few ulps
+of the 0.2 m positions the gauge reads, checked to 1e-6 m, 0.3 % of the smaller sea's eta).
+Members beyond the case's envelope, keys that are not dynamic and a mixed form are refused
+before anything runs.
 """
 
 import numpy as np
@@ -42,7 +44,7 @@ def test_a_key_sweep_member_is_the_run_of_its_case():
         for var in ("eta", "paddle_x"):
             ref = np.asarray(alone.records[var])
             got = ds[var].sel(hs=hs, seed=seed).values
-            np.testing.assert_allclose(got, ref, rtol=0, atol=1e-5 * np.abs(ref).max(), err_msg=var)
+            np.testing.assert_allclose(got, ref, rtol=0, atol=1e-6, err_msg=var)
     # The members differ as they should: half the height, half the paddle motion.
     x = ds["paddle_x"].sel(seed=4).values
     np.testing.assert_allclose(x[0], 0.5 * x[1], atol=1e-6 * np.abs(x[1]).max())
