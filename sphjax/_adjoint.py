@@ -143,55 +143,19 @@ def pair_symmetric_rates(
     get none (they are integer, boolean and fixed by the layout).
     """
     execution = default_execution() if execution is None else execution
-    args = (
-        position,
-        velocity,
-        density,
-        idx,
-        active,
-        mass,
-        is_fluid,
-        const,
-        hydrostatic_density,
-        execution,
-    )
-    return _pair_symmetric_rates(*args)
+    args = (position, velocity, density, idx, active, mass, is_fluid, const)
+    return _pair_symmetric_rates(*args, hydrostatic_density, execution)
 
 
+# The custom rule takes compute_rates's arguments as they are; 6-9 (is_fluid, const,
+# hydrostatic_density, execution) are static.
 @partial(jax.custom_vjp, nondiff_argnums=(6, 7, 8, 9))
-def _pair_symmetric_rates(
-    position, velocity, density, idx, active, mass, is_fluid, const, hydrostatic_density, execution
-):
-    args = (
-        position,
-        velocity,
-        density,
-        idx,
-        active,
-        mass,
-        is_fluid,
-        const,
-        hydrostatic_density,
-        execution,
-    )
+def _pair_symmetric_rates(*args):
     return compute_rates(*args)
 
 
-def _fwd(
-    position, velocity, density, idx, active, mass, is_fluid, const, hydrostatic_density, execution
-):
-    args = (
-        position,
-        velocity,
-        density,
-        idx,
-        active,
-        mass,
-        is_fluid,
-        const,
-        hydrostatic_density,
-        execution,
-    )
+def _fwd(*args):
+    position, velocity, density, idx, active, mass = args[:6]
     out = compute_rates(*args)
     kept = checkpoint_name((position, velocity, density), RATES_NAME)
     return out, (*kept, idx, active, mass)
